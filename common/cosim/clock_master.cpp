@@ -196,7 +196,10 @@ std::optional<RunResult> ClockMaster::await_roster(const std::function<bool()>& 
   if (failure) return fail("stopping because " + *failure);
   {
     std::lock_guard lock(inbox_.mutex);
-    for (const auto& n : options_.participants) roster_.push_back({n, inbox_.statuses.at(n).stage, {}});
+    for (const auto& n : options_.participants) {
+      const Status& s = inbox_.statuses.at(n);
+      roster_.push_back({n, s.stage, s.inputs, s.outputs, {}});
+    }
   }
   std::ranges::sort(roster_, {}, [](const RosterEntry& e) { return std::tie(e.stage, e.name); });
   spdlog::info("{} mode, h = {} ms, roster: {}",
@@ -248,7 +251,7 @@ std::optional<RunResult> ClockMaster::await_step(const Clock& clock, const std::
   const auto step_complete = [&] {
     failure = roster_failure();
     if (failure) return true;
-    no_ack = missing_acks(clock, inbox_.acks, INT16_MAX);
+    no_ack = missing_acks(clock, inbox_.acks);
     if (!no_ack.empty()) return false;
     required = acked_counts(roster_, inbox_.acks, k)[static_cast<std::size_t>(DataTopic::tendon_command)];
     received = inbox_.received[static_cast<std::size_t>(DataTopic::tendon_command)];

@@ -69,6 +69,8 @@ class ClockMaster {
 
   RunResult run(Plant& plant, const std::function<bool()>& stop_requested);
   const MasterCounters& counters() const { return counters_; }
+  // The participants of the run, by stage then name (empty before the roster is complete).
+  const std::vector<RosterEntry>& roster() const { return roster_; }
 
  private:
   void publish_status(ParticipantState state, const std::string& message);

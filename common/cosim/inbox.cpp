@@ -10,6 +10,7 @@ void Inbox::attach(Transport& transport, std::span<const Topic> topics) {
 
 void Inbox::receive(Message&& m) {
   if (robot_id_of(m) != robot_id_) return;
+  bool wake = true;
   {
     std::lock_guard lock(mutex);
     const auto topic = topic_of(m);
@@ -36,8 +37,9 @@ void Inbox::receive(Message&& m) {
         data[x].push_back(std::move(m));
       }
     }
+    wake = !awaited || awaited();
   }
-  arrived.notify_all();
+  if (wake) arrived.notify_all();
 }
 
 }  // namespace softloop::cosim

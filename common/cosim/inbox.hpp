@@ -37,6 +37,9 @@ class Inbox {
   std::optional<Clock> clock;                              // the newest Clock
   AckTable acks;                                           // the newest StepAck per participant
   std::map<std::string, Status> statuses;                  // the newest Status per participant
+  // What the waiting thread waits for (set by wait_on while it waits): receive() wakes it only once this is
+  // true, so a wait costs one wake-up however many samples arrive before it is over.
+  std::function<bool()> awaited;
 
  private:
   std::string robot_id_;
@@ -44,7 +47,7 @@ class Inbox {
 
 enum class WaitEnd { ready, timeout, stop };
 
-// Waits until `ready()` (called with inbox.mutex held) is true, the wall-clock `deadline` passes, or
+// Waits until `ready()` (called with inbox.mutex held, on this thread or a transport thread) is true, the wall-clock `deadline` passes, or
 // `stop_requested()` (polled every 50 ms) is true; calls `heartbeat()` (without the lock) every `period`.
 template <class Ready>
 WaitEnd wait_on(Inbox& inbox, Ready&& ready, std::chrono::steady_clock::time_point deadline,
@@ -56,7 +59,10 @@ WaitEnd wait_on(Inbox& inbox, Ready&& ready, std::chrono::steady_clock::time_poi
     {
       std::unique_lock lock(inbox.mutex);
       const auto wake = std::min({deadline, next_beat, steady_clock::now() + std::chrono::milliseconds(50)});
-      if (inbox.arrived.wait_until(lock, wake, ready)) return WaitEnd::ready;
+      inbox.awaited = [&ready] { return ready(); };
+      const bool is_ready = inbox.arrived.wait_until(lock, wake, ready);
+      inbox.awaited = nullptr;
+      if (is_ready) return WaitEnd::ready;
     }
     if (stop_requested && stop_requested()) return WaitEnd::stop;
     const auto now = steady_clock::now();

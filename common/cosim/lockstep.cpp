@@ -1,5 +1,7 @@
 #include "cosim/lockstep.hpp"
 
+#include <algorithm>
+
 namespace softloop::cosim {
 
 namespace {
@@ -9,12 +11,16 @@ bool has_ack(const AckTable& acks, const std::string& name, std::uint64_t step) 
 }
 }  // namespace
 
-TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16_t stage) {
+bool is_upstream(const RosterEntry& q, std::int16_t stage, TopicMask inputs) {
+  return q.stage < stage && (q.outputs & inputs) != 0;
+}
+
+TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs) {
   TopicCounts required{};
   required[static_cast<std::size_t>(DataTopic::robot_state)] = clock.state_count;
   for (const RosterEntry& q : clock.roster) {
     const TopicCounts* c = &q.counts;
-    if (q.stage < stage) {
+    if (is_upstream(q, stage, inputs)) {
       const auto it = acks.find(q.name);
       if (it != acks.end() && it->second.step == clock.step) c = &it->second.counts;
     }
@@ -23,10 +29,18 @@ TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16
   return required;
 }
 
-std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks, std::int16_t stage) {
+std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs) {
   std::vector<std::string> missing;
   for (const RosterEntry& q : clock.roster) {
-    if (q.stage < stage && !has_ack(acks, q.name, clock.step)) missing.push_back(q.name);
+    if (is_upstream(q, stage, inputs) && !has_ack(acks, q.name, clock.step)) missing.push_back(q.name);
+  }
+  return missing;
+}
+
+std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks) {
+  std::vector<std::string> missing;
+  for (const RosterEntry& q : clock.roster) {
+    if (!has_ack(acks, q.name, clock.step)) missing.push_back(q.name);
   }
   return missing;
 }
@@ -46,6 +60,19 @@ TopicCounts acked_counts(const std::vector<RosterEntry>& roster, const AckTable&
     for (std::size_t x = 0; x < kDataTopicCount; ++x) sum[x] += it->second.counts[x];
   }
   return sum;
+}
+
+// depth(p) = 1 + max over upstream q of depth(q) (1: the Clock); hops = max depth + 1 (the last StepAck)
+int critical_path_hops(const std::vector<RosterEntry>& roster) {
+  std::vector<int> depth(roster.size(), 1);  // roster is sorted by stage: upstream entries come first
+  int deepest = 0;
+  for (std::size_t p = 0; p < roster.size(); ++p) {
+    for (std::size_t q = 0; q < p; ++q) {
+      if (is_upstream(roster[q], roster[p].stage, roster[p].inputs)) depth[p] = std::max(depth[p], depth[q] + 1);
+    }
+    deepest = std::max(deepest, depth[p]);
+  }
+  return roster.empty() ? 0 : deepest + 1;
 }
 
 std::string describe_roster(const std::vector<RosterEntry>& roster) {

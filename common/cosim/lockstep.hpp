@@ -2,13 +2,15 @@
 // The rules of the lockstep protocol, as pure functions over what a participant has received.
 //
 // Protocol (physics is the clock master; everything else is a participant with a name and a stage):
-//  1. Every participant announces itself with Status{state = joining, stage}. Once every expected name has
-//     announced, physics publishes RobotState for t_0 and Clock(0), whose roster lists every participant with
-//     its stage and its cumulative published sample counts per data topic as of the end of step k-1.
-//  2. A participant of stage s, on Clock(k): waits for StepAck(k) from every roster participant of a stage
-//     below s, then until it has received, per subscribed data topic X,
+//  1. Every participant announces itself with Status{state = joining, stage, inputs, outputs}. Once every
+//     expected name has announced, physics publishes RobotState for t_0 and Clock(0), whose roster lists every
+//     participant with its stage, the data topics it subscribes to and publishes, and its cumulative published
+//     sample counts per data topic as of the end of step k-1.
+//  2. A participant p of stage s, on Clock(k): waits for StepAck(k) from its upstream, every roster participant
+//     of a stage below s that publishes one of p's inputs (the others cannot change what p receives in step k,
+//     so p acts in parallel with them), then until it has received, per subscribed data topic X,
 //         required[X] = clock.state_count (X = RobotState) + sum over roster q of c_q[X],
-//         c_q = StepAck_q(k).counts     if stage(q) < s   (q acted before us in step k),
+//         c_q = StepAck_q(k).counts     if q is upstream of p (q acted before us in step k),
 //         c_q = clock.roster[q].counts  otherwise         (q's output up to step k-1).
 //     DDS orders samples only per writer; counting makes the inputs of every step exactly the same set in
 //     every run, whatever the arrival order. It then acts on every input stamped <= t_k, publishes its
@@ -35,19 +37,29 @@ namespace softloop::cosim {
 // The newest StepAck per participant name.
 using AckTable = std::map<std::string, StepAck>;
 
-// Counts a participant of stage `stage` must have received at step clock.step before acting (rule 2).
-// Lower-stage participants without StepAck(k) yet count with their roster counts; call missing_acks() first.
-TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16_t stage);
+// True if q acts before a participant of this stage and inputs within a step (q is upstream of it: rule 2).
+bool is_upstream(const RosterEntry& q, std::int16_t stage, TopicMask inputs);
 
-// Roster participants of a stage below `stage` whose StepAck(clock.step) has not arrived (rule 2),
-// in roster order. Use stage = INT16_MAX for the physics (rule 3: everybody).
-std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks, std::int16_t stage);
+// Counts a participant of stage `stage` must have received at step clock.step before acting (rule 2).
+// Upstream participants without StepAck(k) yet count with their roster counts; call missing_acks() first.
+TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs);
+
+// The upstream participants of a participant of this stage and inputs whose StepAck(clock.step) has not
+// arrived (rule 2), in roster order.
+std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs);
+// Every roster participant whose StepAck(clock.step) has not arrived (rule 3: the physics waits for all).
+std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks);
 
 // The roster entry for `name`, or nullptr.
 const RosterEntry* find_in_roster(const Clock& clock, const std::string& name);
 
 // Sums counts[X] over the roster's StepAck(step) (rule 3); participants without it count zero.
 TopicCounts acked_counts(const std::vector<RosterEntry>& roster, const AckTable& acks, std::uint64_t step);
+
+// The number of messages in the longest chain a macro step waits for (rules 2-3): Clock(k) to a participant
+// without upstream, a StepAck from each participant to the next one downstream, the last one's StepAck to the
+// physics; 0 without participants.
+int critical_path_hops(const std::vector<RosterEntry>& roster);
 
 // "sensing (stage 1), cmd (stage 2)"
 std::string describe_roster(const std::vector<RosterEntry>& roster);

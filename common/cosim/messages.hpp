@@ -28,6 +28,9 @@ std::string_view topic_name(Topic topic);
 
 // [-] cumulative sample counts per data topic, indexed by DataTopic.
 using TopicCounts = std::array<std::uint64_t, kDataTopicCount>;
+// A set of data topics: bit 1 << DataTopic.
+using TopicMask = std::uint16_t;
+inline constexpr TopicMask mask_of(DataTopic t) { return static_cast<TopicMask>(1u << static_cast<unsigned>(t)); }
 
 enum class SolverStatus : std::uint8_t { ok = 0, solver_failure, non_finite };
 enum class ParticipantState : std::uint8_t { joining = 0, running, finished, stopped, failed };
@@ -80,6 +83,8 @@ struct ModelUpdate {
 struct RosterEntry {
   std::string name;
   std::int16_t stage = 0;
+  TopicMask inputs = 0;                // the data topics it subscribes to
+  TopicMask outputs = 0;               // the data topics it publishes
   TopicCounts counts{};                // as of the end of step k-1
 };
 
@@ -105,6 +110,8 @@ struct Status {
   std::string robot_id;
   std::string participant;
   std::int16_t stage = 0;
+  TopicMask inputs = 0;                // the data topics it subscribes to
+  TopicMask outputs = 0;               // the data topics it publishes
   ParticipantState state = ParticipantState::joining;
   SimTime sim_time_ns = 0;             // [ns]
   std::uint64_t samples_received = 0;

@@ -104,10 +104,14 @@ LockstepParticipant::LockstepParticipant(std::unique_ptr<Transport> transport, P
     throw std::invalid_argument(options_.name + ": timeout = " + std::to_string(options_.timeout.count()) +
                                 " ms: must be positive");
   }
+  for (const DataTopic t : options_.inputs) inputs_ |= mask_of(t);
+  for (const DataTopic t : options_.outputs) outputs_ |= mask_of(t);
   transport_->advertise(Topic::status);
   transport_->advertise(Topic::step_ack);
   for (const DataTopic t : options_.outputs) transport_->advertise(static_cast<Topic>(t));
-  std::vector<Topic> subs{Topic::clock, Topic::step_ack, Topic::status};
+  // StepAcks matter only to a participant that can have an upstream (an input other participants publish)
+  std::vector<Topic> subs{Topic::clock, Topic::status};
+  if ((inputs_ & ~mask_of(DataTopic::robot_state)) != 0) subs.push_back(Topic::step_ack);
   for (const DataTopic t : options_.inputs) subs.push_back(static_cast<Topic>(t));
   inbox_.attach(*transport_, subs);
 }
@@ -122,6 +126,8 @@ void LockstepParticipant::publish_status(ParticipantState state, const std::stri
   s.robot_id = options_.robot_id;
   s.participant = options_.name;
   s.stage = options_.stage;
+  s.inputs = inputs_;
+  s.outputs = outputs_;
   s.state = state;
   s.sim_time_ns = last_time_;
   {
@@ -242,9 +248,9 @@ std::optional<RunResult> LockstepParticipant::await_inputs(const Clock& clock,
   const auto inputs_complete = [&] {
     failure = peer_failure();
     if (failure) return true;
-    missing = missing_acks(clock, inbox_.acks, options_.stage);
+    missing = missing_acks(clock, inbox_.acks, options_.stage, inputs_);
     if (!missing.empty()) return false;
-    required = required_counts(clock, inbox_.acks, options_.stage);
+    required = required_counts(clock, inbox_.acks, options_.stage, inputs_);
     received = inbox_.received;
     for (const DataTopic x : options_.inputs) {
       const auto i = static_cast<std::size_t>(x);

@@ -17,8 +17,9 @@
 //   }, [] { return app::stop_requested(); });
 //   return r.outcome == cosim::RunOutcome::failed ? 1 : 0;
 //
-// Call order: construct -> run() once -> destroy. run() announces the participant (Status joining), then per
-// Clock(k) of the physics: [lockstep] waits until every input of step k is in (see cosim/lockstep.hpp),
+// Call order: construct -> run() once -> destroy. run() announces the participant (Status joining, with its
+// stage, inputs and outputs), then per Clock(k) of the physics: [lockstep] waits for the StepAcks of its
+// upstream and until every input of step k is in (see cosim/lockstep.hpp),
 // calls on_step with every input stamped <= t_k that it has not seen yet, publishes what on_step published,
 // then StepAck(k) with the cumulative counts (the caller never counts). In real-time mode (Clock.lockstep
 // false) it acts on the newest Clock and on whatever has arrived, without waiting and without acks.
@@ -155,6 +156,7 @@ class LockstepParticipant {
 
   std::unique_ptr<Transport> transport_;
   ParticipantOptions options_;
+  TopicMask inputs_ = 0, outputs_ = 0;  // options_.inputs and outputs as sets
   Inbox inbox_;
   TopicCounts published_{};
   HealthCounters health_;

@@ -98,6 +98,8 @@ msg::Clock to_idl(const cosim::Clock& m) {
     msg::RosterEntry r;
     r.name(bounded(e.name, kName, "RosterEntry", "name"));
     r.stage(e.stage);
+    r.inputs(e.inputs);
+    r.outputs(e.outputs);
     r.counts(e.counts);
     o.roster().push_back(std::move(r));
   }
@@ -118,6 +120,8 @@ msg::Status to_idl(const cosim::Status& m) {
   o.robot_id(bounded(m.robot_id, kName, "Status", "robot_id"));
   o.participant(bounded(m.participant, kName, "Status", "participant"));
   o.stage(m.stage);
+  o.inputs(m.inputs);
+  o.outputs(m.outputs);
   o.state(static_cast<msg::ParticipantState>(m.state));
   o.sim_time_ns(m.sim_time_ns);
   o.samples_received(m.samples_received);
@@ -199,6 +203,8 @@ cosim::Clock from_idl(const msg::Clock& m) {
     cosim::RosterEntry e;
     e.name = r.name();
     e.stage = r.stage();
+    e.inputs = r.inputs();
+    e.outputs = r.outputs();
     for (std::size_t x = 0; x < cosim::kDataTopicCount; ++x) e.counts[x] = r.counts()[x];
     o.roster.push_back(std::move(e));
   }
@@ -219,6 +225,8 @@ cosim::Status from_idl(const msg::Status& m) {
   o.robot_id = m.robot_id();
   o.participant = m.participant();
   o.stage = m.stage();
+  o.inputs = m.inputs();
+  o.outputs = m.outputs();
   o.state = m.state() <= msg::STATE_FAILED ? static_cast<cosim::ParticipantState>(m.state())
                                            : cosim::ParticipantState::failed;
   o.sim_time_ns = m.sim_time_ns();

@@ -37,7 +37,7 @@ TEST(DdsConvert, EveryFieldSurvivesTheRoundTrip) {
   c.lockstep = false;
   c.end_of_run = true;
   c.state_count = 13;
-  c.roster = {{"sensing", 1, {1, 2, 3, 4, 5}}, {"controller", 2, {6, 7, 8, 9, 10}}};
+  c.roster = {{"sensing", 1, 0x1, 0x2, {1, 2, 3, 4, 5}}, {"controller", 2, 0x1a, 0x4, {6, 7, 8, 9, 10}}};
   const cosim::Clock back = from_idl(to_idl(c));
   EXPECT_EQ(back.robot_id, "arm7");
   EXPECT_EQ(back.step, 12u);
@@ -48,6 +48,8 @@ TEST(DdsConvert, EveryFieldSurvivesTheRoundTrip) {
   ASSERT_EQ(back.roster.size(), 2u);
   EXPECT_EQ(back.roster[1].name, "controller");
   EXPECT_EQ(back.roster[1].stage, 2);
+  EXPECT_EQ(back.roster[1].inputs, 0x1a);
+  EXPECT_EQ(back.roster[1].outputs, 0x4);
   EXPECT_EQ(back.roster[1].counts, (cosim::TopicCounts{6, 7, 8, 9, 10}));
 
   cosim::RobotState s;
@@ -74,11 +76,15 @@ TEST(DdsConvert, EveryFieldSurvivesTheRoundTrip) {
   st.robot_id = "arm7";
   st.participant = "physics";
   st.stage = -1;
+  st.inputs = 0x4;
+  st.outputs = 0x1;
   st.state = cosim::ParticipantState::failed;
   st.commands_rejected = 4;
   st.message = "why";
   const cosim::Status stb = from_idl(to_idl(st));
   EXPECT_EQ(stb.stage, -1);
+  EXPECT_EQ(stb.inputs, 0x4);
+  EXPECT_EQ(stb.outputs, 0x1);
   EXPECT_EQ(stb.state, cosim::ParticipantState::failed);
   EXPECT_EQ(stb.commands_rejected, 4u);
   EXPECT_EQ(stb.message, "why");

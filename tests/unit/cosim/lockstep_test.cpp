@@ -11,11 +11,19 @@ constexpr auto kCmd = static_cast<std::size_t>(DataTopic::tendon_command);
 constexpr auto kModel = static_cast<std::size_t>(DataTopic::model_update);
 constexpr auto kState = static_cast<std::size_t>(DataTopic::robot_state);
 
+constexpr TopicMask kStateIn = mask_of(DataTopic::robot_state);
+constexpr TopicMask kControllerIn = mask_of(DataTopic::pose_measurement) | mask_of(DataTopic::setpoint) |
+                                    mask_of(DataTopic::model_update);
+
+// The demo's babbling and tracking participants: sensing (RobotState -> PoseMeasurement), controller
+// (PoseMeasurement, Setpoint, ModelUpdate -> TendonCommand), trainer (PoseMeasurement -> ModelUpdate).
 Clock clock_at(std::uint64_t k) {
   Clock c;
   c.step = k;
   c.state_count = k + 1;
-  c.roster = {{"sensing", 1, {}}, {"controller", 2, {}}, {"trainer", 2, {}}};
+  c.roster = {{"sensing", 1, kStateIn, mask_of(DataTopic::pose_measurement), {}},
+              {"controller", 2, kControllerIn, mask_of(DataTopic::tendon_command), {}},
+              {"trainer", 2, mask_of(DataTopic::pose_measurement), mask_of(DataTopic::model_update), {}}};
   c.roster[0].counts[kPose] = 10;
   c.roster[1].counts[kCmd] = 4;
   c.roster[2].counts[kModel] = 1;
@@ -30,29 +38,52 @@ StepAck ack(const std::string& who, std::uint64_t k, std::size_t topic, std::uin
   return a;
 }
 
-TEST(Lockstep, LowerStagesMustAckTheCurrentStep) {
+TEST(Lockstep, UpstreamMustAckTheCurrentStep) {
   const Clock c = clock_at(5);
   AckTable acks;
-  EXPECT_TRUE(missing_acks(c, acks, 1).empty());  // sensing waits for nobody
-  EXPECT_EQ(missing_acks(c, acks, 2), std::vector<std::string>{"sensing"});
+  EXPECT_TRUE(missing_acks(c, acks, 1, kStateIn).empty());  // sensing waits for nobody
+  EXPECT_EQ(missing_acks(c, acks, 2, kControllerIn), std::vector<std::string>{"sensing"});
   acks["sensing"] = ack("sensing", 4, kPose, 10);  // the previous step's ack does not count
-  EXPECT_EQ(missing_acks(c, acks, 2), std::vector<std::string>{"sensing"});
+  EXPECT_EQ(missing_acks(c, acks, 2, kControllerIn), std::vector<std::string>{"sensing"});
   acks["sensing"] = ack("sensing", 5, kPose, 11);
-  EXPECT_TRUE(missing_acks(c, acks, 2).empty());
-  EXPECT_EQ(missing_acks(c, acks, INT16_MAX), (std::vector<std::string>{"controller", "trainer"}));
+  EXPECT_TRUE(missing_acks(c, acks, 2, kControllerIn).empty());
+  EXPECT_EQ(missing_acks(c, acks), (std::vector<std::string>{"controller", "trainer"}));
 }
 
-TEST(Lockstep, RequiredCountsUseThisStepForLowerStagesAndTheRosterOtherwise) {
+TEST(Lockstep, ALowerStageThatPublishesNoneOfTheInputsIsNotWaitedFor) {
+  Clock c = clock_at(5);
+  c.roster.insert(c.roster.begin(), RosterEntry{"planner", 0, 0, mask_of(DataTopic::setpoint), {}});
+  AckTable acks;
+  EXPECT_TRUE(missing_acks(c, acks, 1, kStateIn).empty());  // sensing acts in parallel with the planner
+  EXPECT_EQ(missing_acks(c, acks, 2, kControllerIn), (std::vector<std::string>{"planner", "sensing"}));
+  EXPECT_FALSE(is_upstream(c.roster[0], 1, kStateIn));
+  EXPECT_TRUE(is_upstream(c.roster[0], 2, kControllerIn));
+  EXPECT_FALSE(is_upstream(c.roster[2], 2, kControllerIn));  // the same stage is never upstream
+  EXPECT_EQ(missing_acks(c, acks), (std::vector<std::string>{"planner", "sensing", "controller", "trainer"}));
+}
+
+TEST(Lockstep, CriticalPathCountsTheLongestChainOfMessages) {
+  Clock c = clock_at(0);
+  EXPECT_EQ(critical_path_hops(c.roster), 3);  // Clock -> sensing -> controller (or trainer) -> physics
+  c.roster.insert(c.roster.begin(), RosterEntry{"planner", 0, 0, mask_of(DataTopic::setpoint), {}});
+  EXPECT_EQ(critical_path_hops(c.roster), 3);  // the planner runs beside sensing
+  c.roster[1].inputs |= mask_of(DataTopic::setpoint);  // a sensing that reads setpoints waits for the planner
+  EXPECT_EQ(critical_path_hops(c.roster), 4);
+  EXPECT_EQ(critical_path_hops({c.roster[0]}), 2);
+  EXPECT_EQ(critical_path_hops({}), 0);
+}
+
+TEST(Lockstep, RequiredCountsUseThisStepForTheUpstreamAndTheRosterOtherwise) {
   const Clock c = clock_at(5);
   AckTable acks;
   acks["sensing"] = ack("sensing", 5, kPose, 11);
   acks["trainer"] = ack("trainer", 5, kModel, 2);  // same stage as the controller: not yet counted
-  const TopicCounts controller = required_counts(c, acks, 2);
+  const TopicCounts controller = required_counts(c, acks, 2, kControllerIn);
   EXPECT_EQ(controller[kState], 6u);
   EXPECT_EQ(controller[kPose], 11u);   // sensing acted before, in this step
   EXPECT_EQ(controller[kModel], 1u);   // the trainer's ModelUpdates up to step k-1
   EXPECT_EQ(controller[kCmd], 4u);
-  const TopicCounts sensing = required_counts(c, acks, 1);
+  const TopicCounts sensing = required_counts(c, acks, 1, kStateIn);
   EXPECT_EQ(sensing[kPose], 10u);
 }
 

@@ -1,0 +1,284 @@
+// cosim_bench: what the lockstep protocol costs per macro step, against the transport it runs on, in one run.
+//
+//  1. Floor: ping-pong between this process and a child over the Transport as the lockstep uses it (the same
+//     QoS; the reply sent by the child's stepping thread after waiting on its Inbox, as every lockstep hop is):
+//     one-way latency = round trip / 2, p50 over --pings round trips.
+//  2. Lockstep: the demo's tracking process set as separate processes (children of this one) over the same
+//     transport: planner (Setpoint), sensing (RobotState -> PoseMeasurement), controller (PoseMeasurement,
+//     Setpoint -> TendonCommand), with the physics (ClockMaster) here on a plant that costs nothing, for
+//     --steps macro steps of 10 ms. Overhead per step = (wall - plant) / steps.
+//  3. Ratio = overhead per step / (hops per step x one-way latency), where hops per step is the length of the
+//     longest chain of messages a macro step waits for (cosim::critical_path_hops).
+// The last stdout line is JSON: one_way_latency_us, hops_per_step, overhead_per_step_us, overhead_ratio, ...
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "app/shutdown.hpp"
+#include "cosim/clock_master.hpp"
+#include "cosim/inbox.hpp"
+#include "cosim/lockstep.hpp"
+#include "cosim/participant.hpp"
+#include "dds/dds_transport.hpp"
+
+using namespace softloop;
+using std::chrono::steady_clock;
+
+namespace {
+
+struct Options {
+  std::string role = "main";   // main | echo | planner | sensing | controller
+  int domain = 0;              // 0: derived from the pid
+  int pings = 2000;
+  int steps = 2000;
+  std::string profiles;
+};
+
+std::unique_ptr<cosim::Transport> transport(const Options& o, const std::string& name) {
+  dds::DomainOptions d;
+  d.domain_id = o.domain;
+  d.profiles_file = o.profiles;
+  d.participant_name = name;
+  return dds::make_transport(d);
+}
+
+// A plant that costs nothing: 6 DoF, 3 tendons, at rest.
+class NullPlant final : public cosim::Plant {
+ public:
+  cosim::TensionRange tension_range() const override { return {{0, 0, 0}, {3, 3, 3}}; }
+  void set_tensions(std::span<const double> tension) override { tension_.assign(tension.begin(), tension.end()); }
+  cosim::PlantStep advance_to(cosim::SimTime, double) override { return {}; }
+  void read_state(cosim::RobotState& s) const override {
+    s.q.assign(6, 0.0);
+    s.q_dot.assign(6, 0.0);
+    s.tension = tension_;
+  }
+  void reset(cosim::SimTime) override {}
+
+ private:
+  std::vector<double> tension_;
+};
+
+// Child: answers Clock(k) with StepAck(k), from the waiting thread.
+int run_echo(const Options& o) {
+  auto t = transport(o, "cosim_bench-echo");
+  cosim::Inbox inbox("bench");
+  t->advertise(cosim::Topic::step_ack);
+  const cosim::Topic subs[] = {cosim::Topic::clock};
+  inbox.attach(*t, subs);
+  std::uint64_t next = 0;
+  while (!app::stop_requested()) {
+    const auto end = cosim::wait_on(inbox, [&] { return inbox.clock && inbox.clock->step >= next; },
+                                    steady_clock::now() + std::chrono::seconds(30), std::chrono::milliseconds(1000),
+                                    nullptr, [] { return app::stop_requested(); });
+    if (end != cosim::WaitEnd::ready) break;
+    cosim::StepAck a;
+    a.robot_id = "bench";
+    a.participant = "echo";
+    {
+      std::lock_guard lock(inbox.mutex);
+      a.step = inbox.clock->step;
+    }
+    t->publish(cosim::Message(a));
+    if (a.step == static_cast<std::uint64_t>(o.pings)) break;
+    next = a.step + 1;
+  }
+  t->flush(std::chrono::milliseconds(500));
+  t->close();
+  return 0;
+}
+
+// Child: one lockstep participant of the demo's tracking phase.
+int run_participant(const Options& o) {
+  cosim::ParticipantOptions p;
+  p.robot_id = "arm0";
+  p.name = o.role;
+  if (o.role == "planner") {
+    p.stage = 0;
+    p.outputs = {cosim::DataTopic::setpoint};
+  } else if (o.role == "sensing") {
+    p.stage = 1;
+    p.inputs = {cosim::DataTopic::robot_state};
+    p.outputs = {cosim::DataTopic::pose_measurement};
+  } else {
+    p.stage = 2;
+    p.inputs = {cosim::DataTopic::pose_measurement, cosim::DataTopic::setpoint};
+    p.outputs = {cosim::DataTopic::tendon_command};
+  }
+  cosim::LockstepParticipant participant(transport(o, "cosim_bench-" + o.role), p);
+  const auto r = participant.run(
+      [&](const cosim::StepInputs& in, cosim::StepOutputs& out) {
+        if (o.role == "planner") {
+          out.publish(cosim::Setpoint{});
+        } else if (o.role == "sensing") {
+          for (const auto& s : in.robot_states) {
+            cosim::PoseMeasurement m;
+            m.seq = s.seq;
+            m.sample_time_ns = s.sim_time_ns;
+            m.delivery_time_ns = s.sim_time_ns;
+            m.position = s.tip_position;
+            out.publish(m);
+          }
+        } else {
+          cosim::TendonCommand c;
+          c.tension = {1.0, 0.5, 0.25};
+          out.publish(std::move(c));
+        }
+      },
+      [] { return app::stop_requested(); });
+  return cosim::exit_code(r);
+}
+
+class Child {
+ public:
+  Child(const Options& o, const std::string& role) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      const std::string d = std::to_string(o.domain), n = std::to_string(o.pings);
+      std::vector<std::string> args{"/proc/self/exe", "--role", role, "--domain", d, "--pings", n};
+      if (!o.profiles.empty()) args.insert(args.end(), {"--dds-profiles", o.profiles});
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+  }
+  ~Child() {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  int wait() {
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
+}
+
+struct Floor {
+  double p50_us = 0, p99_us = 0;  // one way
+};
+
+// Ping: Clock(k) out, StepAck(k) back; the first 100 round trips warm up and are not counted.
+Floor measure_floor(const Options& o) {
+  Child echo(o, "echo");
+  auto t = transport(o, "cosim_bench-ping");
+  cosim::Inbox inbox("bench");
+  t->advertise(cosim::Topic::clock);
+  const cosim::Topic subs[] = {cosim::Topic::step_ack};
+  inbox.attach(*t, subs);
+  const int warmup = 100;
+  std::vector<double> one_way_us;
+  for (int k = 0; k <= o.pings; ++k) {
+    cosim::Clock c;
+    c.robot_id = "bench";
+    c.step = static_cast<std::uint64_t>(k);
+    const auto t0 = steady_clock::now();
+    t->publish(cosim::Message(c));
+    // the first ping waits for discovery
+    const auto end = cosim::wait_on(
+        inbox, [&] { return inbox.acks.count("echo") && inbox.acks.at("echo").step >= c.step; },
+        steady_clock::now() + std::chrono::seconds(k == 0 ? 30 : 5), std::chrono::milliseconds(100),
+        k == 0 ? std::function<void()>([&] { t->publish(cosim::Message(c)); }) : nullptr, nullptr);
+    if (end != cosim::WaitEnd::ready) throw std::runtime_error("no answer to ping " + std::to_string(k));
+    const double rtt = std::chrono::duration<double, std::micro>(steady_clock::now() - t0).count();
+    if (k > warmup) one_way_us.push_back(rtt / 2);
+  }
+  echo.wait();
+  t->close();
+  return {percentile(one_way_us, 0.5), percentile(one_way_us, 0.99)};
+}
+
+struct Lockstep {
+  std::uint64_t steps = 0;
+  double wall_s = 0, plant_s = 0, wait_s = 0;
+  int hops = 0;
+};
+
+Lockstep measure_lockstep(const Options& o) {
+  cosim::MasterOptions m;
+  m.robot_id = "arm0";
+  m.participants = {"planner", "sensing", "controller"};
+  m.step_ns = 10'000'000;
+  m.duration_ns = static_cast<cosim::SimTime>(o.steps) * m.step_ns;
+  m.state_rate_hz = 100.0;
+  m.timeout = std::chrono::milliseconds(30'000);
+  cosim::ClockMaster master(transport(o, "cosim_bench-physics"), m);
+  std::vector<std::unique_ptr<Child>> children;
+  for (const char* role : {"planner", "sensing", "controller"}) children.push_back(std::make_unique<Child>(o, role));
+  NullPlant plant;
+  const auto r = master.run(plant, [] { return app::stop_requested(); });
+  if (r.outcome != cosim::RunOutcome::finished) throw std::runtime_error("lockstep run: " + r.message);
+  for (auto& c : children) {
+    if (const int code = c->wait(); code != 0) throw std::runtime_error("a participant exited with " + std::to_string(code));
+  }
+  Lockstep l;
+  l.steps = master.counters().steps;
+  l.wall_s = master.counters().loop_seconds;
+  l.plant_s = master.counters().plant_seconds;
+  l.wait_s = master.counters().wait_seconds;
+  l.hops = cosim::critical_path_hops(master.roster());
+  return l;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"cosim_bench: lockstep overhead per macro step against the transport's one-way latency"};
+  Options o;
+  cli.add_option("--role", o.role, "internal: the role of a child process");
+  cli.add_option("--domain", o.domain, "DDS domain (default: from the pid, 1..232)")->check(CLI::Range(0, 232));
+  cli.add_option("--pings", o.pings, "round trips measured for the floor")->check(CLI::Range(200, 1'000'000));
+  cli.add_option("--steps", o.steps, "macro steps of the lockstep run")->check(CLI::Range(100, 10'000'000));
+  cli.add_option("--dds-profiles", o.profiles, "Fast DDS XML profiles (e.g. to change the transport)");
+  CLI11_PARSE(cli, argc, argv);
+  app::install_stop_handlers();
+  spdlog::set_level(spdlog::level::warn);
+  try {
+    if (o.role == "echo") return run_echo(o);
+    if (o.role != "main") return run_participant(o);
+    if (o.domain == 0) o.domain = 1 + static_cast<int>(getpid() % 232);
+    const Floor f = measure_floor(o);
+    const Lockstep l = measure_lockstep(o);
+    const double overhead_us = (l.wall_s - l.plant_s) / static_cast<double>(l.steps) * 1e6;
+    const double ratio = overhead_us / (l.hops * f.p50_us);
+    std::printf("transport floor: one way p50 %.1f us, p99 %.1f us (%d round trips)\n", f.p50_us, f.p99_us, o.pings);
+    std::printf("lockstep: %llu steps in %.3f s (plant %.3f s, waiting %.3f s), %d hops per step\n",
+                static_cast<unsigned long long>(l.steps), l.wall_s, l.plant_s, l.wait_s, l.hops);
+    std::printf("overhead %.1f us per step = %.2f x (hops x one-way latency); %.1f x real time without physics\n",
+                overhead_us, ratio, 0.01 * static_cast<double>(l.steps) / l.wall_s);
+    std::printf(
+        "{\"one_way_latency_us\": %.2f, \"one_way_latency_p99_us\": %.2f, \"hops_per_step\": %d, "
+        "\"overhead_per_step_us\": %.2f, \"overhead_ratio\": %.3f, \"steps\": %llu, \"wall_s\": %.4f, "
+        "\"plant_s\": %.4f}\n",
+        f.p50_us, f.p99_us, l.hops, overhead_us, ratio, static_cast<unsigned long long>(l.steps), l.wall_s,
+        l.plant_s);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cosim_bench: %s\n", e.what());
+    return 1;
+  }
+}
