@@ -29,13 +29,15 @@ void write_report(const std::string& path, const std::string& process,
   write_file_atomically(path, json);
 }
 
-void ProgressFile::update(double sim_time_s, bool force) {
+void ProgressFile::update(double sim_time_s, bool force, const std::string& detail) {
   if (path_.empty()) return;
   const auto now = std::chrono::steady_clock::now();
   if (!force && now - last_ < period_) return;
   last_ = now;
-  char text[64];
-  std::snprintf(text, sizeof text, "%.6f\n", sim_time_s);
+  char time[64];
+  std::snprintf(time, sizeof time, "%.6f\n", sim_time_s);
+  std::string text = time;
+  if (!detail.empty()) text += detail.substr(0, detail.find('\n')) + "\n";
   try {
     write_file_atomically(path_, text);
   } catch (const std::runtime_error&) {

@@ -14,13 +14,14 @@ namespace softloop::app {
 void write_report(const std::string& path, const std::string& process,
                   const std::map<std::string, std::int64_t>& counters, double sim_time_s);
 
-// Writes the simulated time [s] to `path`, at most every `period` of wall time; softloop-run reads it for its
-// progress line. A failed write is skipped (the next update tries again).
+// Writes the simulated time [s] to `path` (first line), and an optional one-line detail of what the process
+// does besides simulating (second line: the trainer's epochs), at most every `period` of wall time;
+// softloop-run reads it for its progress line. A failed write is skipped (the next update tries again).
 class ProgressFile {
  public:
   explicit ProgressFile(std::string path, std::chrono::milliseconds period = std::chrono::milliseconds(500))
       : path_(std::move(path)), period_(period) {}
-  void update(double sim_time_s, bool force = false);
+  void update(double sim_time_s, bool force = false, const std::string& detail = "");
 
  private:
   std::string path_;

@@ -1,7 +1,9 @@
 #include "control/trainer_node.hpp"
 
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -100,8 +102,35 @@ void TrainerNode::on_step(const cosim::StepInputs& in, cosim::StepOutputs& out) 
 
 learn::Dataset TrainerNode::dataset() const { return data_.finish(); }
 
-TrainedModels TrainerNode::train_and_write(const learn::Dataset& data,
-                                           const std::function<void(const std::string&)>& progress) {
+namespace {
+
+// Where one model's training stands, for the status line.
+struct ModelProgress {
+  learn::ModelKind kind;
+  learn::EpochInfo epoch;
+  bool done = false;
+  double seconds = 0;  // [s] wall time of the whole training, once done
+};
+
+std::string status_line(const std::vector<ModelProgress>& models, int epochs, int max_fail) {
+  std::string line;
+  char part[128];
+  for (const ModelProgress& m : models) {
+    if (m.done) {
+      std::snprintf(part, sizeof part, "%s done %.1f s", learn::to_string(m.kind).c_str(), m.seconds);
+    } else {
+      std::snprintf(part, sizeof part, "%s %d/%d mse %.2g val %d/%d", learn::to_string(m.kind).c_str(),
+                    m.epoch.epoch, epochs, m.epoch.train_mse, m.epoch.validation_checks, max_fail);
+    }
+    line += (line.empty() ? "" : " | ") + std::string(part);
+  }
+  return line;
+}
+
+}  // namespace
+
+TrainedModels TrainerNode::train_and_write(const learn::Dataset& data, const std::function<void(const std::string&)>& log,
+                                           const std::function<void(const std::string&)>& status) {
   fs::create_directories(options_.out_dir);
   const std::string data_path = (fs::path(options_.out_dir) / "dataset.pb").string();
   learn::save_dataset(data, data_path);
@@ -118,8 +147,11 @@ TrainedModels TrainerNode::train_and_write(const learn::Dataset& data,
   std::mutex lock;
   std::exception_ptr failure;
   std::vector<std::thread> threads;
-  for (const auto& [kind, slot] : jobs) {
-    threads.emplace_back([&, kind = kind, slot = slot] {
+  std::vector<ModelProgress> progress;
+  for (const auto& job : jobs) progress.push_back({job.first, {}});
+  const learn::LmOptions lm_defaults;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    threads.emplace_back([&, i, kind = jobs[i].first, slot = jobs[i].second] {
       try {
         learn::TrainOptions o;
         o.kind = kind;
@@ -127,11 +159,24 @@ TrainedModels TrainerNode::train_and_write(const learn::Dataset& data,
         o.lm.epochs = options_.epochs;
         o.divide = options_.divide;
         o.seed = options_.seed;
-        *slot = learn::train_model(data, sha, o);
+        const auto t0 = std::chrono::steady_clock::now();
+        *slot = learn::train_model(data, sha, o, [&](const learn::EpochInfo& e) {
+          std::lock_guard<std::mutex> g(lock);
+          progress[i].epoch = e;
+          if (status) status(status_line(progress, options_.epochs, lm_defaults.max_fail));
+        });
         const std::string path = (fs::path(options_.out_dir) / (learn::to_string(kind) + ".pb")).string();
         learn::save_model_file(*slot, path);
         std::lock_guard<std::mutex> g(lock);
-        if (progress) progress(learn::to_string(kind) + ": " + learn::report_json(*slot) + " -> " + path);
+        progress[i].done = true;
+        progress[i].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        counters_.train_wall_ms[learn::to_string(kind)] = std::llround(progress[i].seconds * 1e3);
+        if (status) status(status_line(progress, options_.epochs, lm_defaults.max_fail));
+        if (log) {
+          char wall[64];
+          std::snprintf(wall, sizeof wall, " (%.1f s wall)", progress[i].seconds);
+          log(learn::to_string(kind) + ": " + learn::report_json(*slot) + " -> " + path + wall);
+        }
       } catch (...) {
         std::lock_guard<std::mutex> g(lock);
         if (!failure) failure = std::current_exception();

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +53,7 @@ struct TrainerCounters {
   std::int64_t samples_skipped = 0;    // no measurement delivered yet
   std::int64_t stale_samples = 0;      // x_i repeated: no new measurement since the previous sample
   std::int64_t model_updates_published = 0;
+  std::map<std::string, std::int64_t> train_wall_ms;  // [ms] wall time of each model's training, by kind
 };
 
 struct TrainedModels {
@@ -70,8 +72,12 @@ class TrainerNode {
   learn::Dataset dataset() const;
 
   // Trains the four models on `data` in parallel (one thread each), writes the files into options.out_dir;
-  // returns the models. `progress` receives one line per model as it finishes (called from one thread at a time).
-  TrainedModels train_and_write(const learn::Dataset& data, const std::function<void(const std::string&)>& progress = {});
+  // returns the models. `log` receives one line per model as it finishes (its report and wall time); `status`
+  // receives, after every epoch of any model, one line on all four, e.g.
+  //   "forward1 12/100 mse 3.1e-05 val 0/6 | forward2 done 21.4 s | inverse 40/100 ... | inverse2 ..."
+  // Both are called from one thread at a time.
+  TrainedModels train_and_write(const learn::Dataset& data, const std::function<void(const std::string&)>& log = {},
+                                const std::function<void(const std::string&)>& status = {});
 
   const TrainerCounters& counters() const { return counters_; }
   static cosim::ParticipantOptions participant_options(const std::string& robot_id);

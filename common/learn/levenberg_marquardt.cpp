@@ -123,6 +123,8 @@ LmResult train_lm(Mlp& net, const Eigen::MatrixXd& U, const Eigen::MatrixXd& T, 
       best = info;
       best_w = w;
     }
+    info.validation_checks = val_fail;
+    r.history.back().validation_checks = val_fail;
     if (progress) progress(info);
   }
 

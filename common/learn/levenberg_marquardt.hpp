@@ -36,6 +36,7 @@ struct EpochInfo {
   double mu = 0.0;
   double train_mse = 0.0, validation_mse = 0.0, test_mse = 0.0;  // [-], NaN for an empty subset
   double gradient = 0.0;                                        // at the start of the epoch
+  int validation_checks = 0;  // [-] consecutive epochs without a new best validation mse (stops at max_fail)
 };
 
 struct LmResult {

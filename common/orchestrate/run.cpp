@@ -20,6 +20,7 @@
 #include "app/atomic_file.hpp"
 #include "app/shutdown.hpp"
 #include "orchestrate/commands.hpp"
+#include "orchestrate/progress_line.hpp"
 #include "orchestrate/scenario.hpp"
 #include "orchestrate/shm.hpp"
 #include "orchestrate/summary.hpp"
@@ -53,11 +54,19 @@ struct PhaseResult {
   std::vector<std::string> leftover_processes, leftover_shm;
 };
 
-double read_progress(const std::string& path) {
+// A progress file (app::ProgressFile): the simulated time [s], then an optional detail line.
+struct Progress {
+  double t = 0;        // [s]
+  std::string detail;  // e.g. the trainer's epochs
+};
+
+Progress read_progress(const std::string& path) {
   std::ifstream in(path);
-  double t = 0;
-  if (in >> t && std::isfinite(t)) return t;
-  return 0;
+  Progress p;
+  if (!(in >> p.t) || !std::isfinite(p.t)) p.t = 0;
+  in >> std::ws;
+  std::getline(in, p.detail);
+  return p;
 }
 
 std::string read_file(const std::string& path) {
@@ -77,7 +86,7 @@ std::string failure_text(const std::string& phase, const ProcessStatus& p) {
 }
 
 PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const PhaseContext& ctx,
-                      const RunOptions& o) {
+                      const RunOptions& o, ProgressLine& progress) {
   PhaseResult r;
   r.name = phase.name();
   r.kind = phase.kind();
@@ -128,13 +137,15 @@ PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const Ph
     }
     if (o.progress && seconds_since(last_progress) >= o.progress_period_s) {
       last_progress = Clock::now();
-      const double t = physics_done ? duration : read_progress(PhaseFiles::progress(ctx.phase_dir));
+      const Progress p = read_progress(PhaseFiles::progress(ctx.phase_dir));
+      const double t = physics_done ? duration : p.t;
       const double wall = seconds_since(t0);
       char line[256];
-      std::snprintf(line, sizeof line, "[%d/%d] %-14s t = %7.2f / %.2f s   real-time factor %6.2f   wall %6.1f s%s",
-                    index + 1, s.phases_size(), phase.name().c_str(), t, duration, wall > 0 ? t / wall : 0.0, wall,
-                    physics_done && phase.kind() == TRAIN ? "   (training)" : "");
-      *o.progress << line << std::endl;
+      std::snprintf(line, sizeof line, "[%d/%d] %-14s t = %7.2f / %.2f s   real-time factor %6.2f   wall %6.1f s",
+                    index + 1, s.phases_size(), phase.name().c_str(), t, duration, wall > 0 ? t / wall : 0.0, wall);
+      std::string text = line;
+      if (physics_done && phase.kind() == TRAIN) text += "   training: " + (p.detail.empty() ? "starting" : p.detail);
+      progress.status(text);
     }
     std::this_thread::sleep_for(std::chrono::duration<double>(o.poll_period_s));
   }
@@ -146,7 +157,7 @@ PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const Ph
   }
   r.processes = group.statuses();
   r.wall_s = seconds_since(t0);
-  r.sim_s = physics_done ? duration : read_progress(PhaseFiles::progress(ctx.phase_dir));
+  r.sim_s = physics_done ? duration : read_progress(PhaseFiles::progress(ctx.phase_dir)).t;
 
   r.leftover_processes = group.leftovers();
   if (!r.leftover_processes.empty() && r.error.empty()) {
@@ -277,6 +288,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
   const unsigned domain = run_domain(s);
 
   std::vector<PhaseResult> phases;
+  ProgressLine progress(o.progress, o.progress_in_place);
   std::string models_dir, dataset_file;
   for (int i = 0; i < s.phases_size(); ++i) {
     const Phase& phase = s.phases(i);
@@ -284,12 +296,13 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
     fs::remove_all(dir);
     fs::create_directories(dir);
     PhaseContext ctx{o.bin_dir, dir, domain, models_dir, dataset_file};
-    if (o.progress) {
-      *o.progress << "[" << i + 1 << "/" << s.phases_size() << "] " << phase.name() << ": " << to_string(phase.kind())
-                  << ", " << phase_duration_s(s, phase) << " s simulated, domain " << domain << ", logs in " << dir
-                  << std::endl;
+    {
+      std::ostringstream line;
+      line << "[" << i + 1 << "/" << s.phases_size() << "] " << phase.name() << ": " << to_string(phase.kind()) << ", "
+           << phase_duration_s(s, phase) << " s simulated, domain " << domain << ", logs in " << dir;
+      progress.print(line.str());
     }
-    phases.push_back(run_phase(s, phase, i, ctx, o));
+    phases.push_back(run_phase(s, phase, i, ctx, o, progress));
     const PhaseResult& r = phases.back();
     if (!r.ok) {
       result.error = r.error;
@@ -300,11 +313,11 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
       models_dir = r.models_dir;
       dataset_file = r.dataset_file;
     }
-    if (o.progress) {
-      *o.progress << "[" << i + 1 << "/" << s.phases_size() << "] " << phase.name() << ": done in " << r.wall_s
-                  << " s wall";
-      if (r.tracking) *o.progress << ", RMS tracking error " << r.tracking->rms_m * 1e3 << " mm";
-      *o.progress << std::endl;
+    {
+      std::ostringstream line;
+      line << "[" << i + 1 << "/" << s.phases_size() << "] " << phase.name() << ": done in " << r.wall_s << " s wall";
+      if (r.tracking) line << ", RMS tracking error " << r.tracking->rms_m * 1e3 << " mm";
+      progress.print(line.str());
     }
   }
   result.ok = result.error.empty();

@@ -23,6 +23,7 @@ struct RunOptions {
   std::string plot_script;                   // deploy/plot.py; "" = no plots
   std::string python = "/usr/bin/python3";   // Debian's python3 (with python3-matplotlib)
   std::ostream* progress = nullptr;          // progress lines (phase, simulated time, real-time factor)
+  bool progress_in_place = false;            // rewrite the status line in place (progress is a terminal)
   double progress_period_s = 1.0;            // [s] wall time between progress lines
   double poll_period_s = 0.02;               // [s] supervision period
 };

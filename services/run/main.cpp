@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -60,6 +62,7 @@ int main(int argc, char** argv) {
   }
   app::install_stop_handlers();
   o.progress = &std::cout;
+  o.progress_in_place = isatty(STDOUT_FILENO) != 0;
   const orchestrate::RunResult r = orchestrate::run_scenario(s, o);
   if (!r.ok) {
     std::cerr << "softloop-run: " << r.error << "\n";

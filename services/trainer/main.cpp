@@ -88,14 +88,18 @@ int main(int argc, char** argv) {
       const learn::Dataset data = node.dataset();
       spdlog::info("babbling done: {} samples ({} skipped before the first measurement, {} stale); training",
                    data.n_samples(), node.counters().samples_skipped, node.counters().stale_samples);
-      node.train_and_write(data, [](const std::string& line) { spdlog::info("{}", line); });
+      node.train_and_write(
+          data, [](const std::string& line) { spdlog::info("{}", line); },
+          [&](const std::string& status) { progress.update(t_s, false, status); });
+      progress.update(t_s, true);
     }
     const auto& c = node.counters();
-    app::write_report(report_path, "trainer",
-                              {{"commands_published", c.commands_published}, {"samples_recorded", c.samples_recorded},
-                               {"samples_skipped", c.samples_skipped}, {"stale_samples", c.stale_samples},
-                               {"model_updates_published", c.model_updates_published}},
-                              t_s);
+    std::map<std::string, std::int64_t> counters{
+        {"commands_published", c.commands_published}, {"samples_recorded", c.samples_recorded},
+        {"samples_skipped", c.samples_skipped},       {"stale_samples", c.stale_samples},
+        {"model_updates_published", c.model_updates_published}};
+    for (const auto& [kind, ms] : c.train_wall_ms) counters["train_wall_ms_" + kind] = ms;
+    app::write_report(report_path, "trainer", counters, t_s);
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

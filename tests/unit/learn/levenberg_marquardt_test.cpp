@@ -53,6 +53,9 @@ TEST(LevenbergMarquardt, ValidationStopKeepsTheBestValidationWeights) {
   for (const EpochInfo& e : r.history) best = std::min(best, e.validation_mse);
   EXPECT_EQ(r.validation_mse, best);
   EXPECT_EQ(r.history[static_cast<std::size_t>(r.best_epoch)].validation_mse, best);
+  // the validation checks count up from the best epoch to the stop, as the progress line shows them
+  EXPECT_EQ(r.history[static_cast<std::size_t>(r.best_epoch)].validation_checks, 0);
+  EXPECT_EQ(r.history.back().validation_checks, 6);
   // the network holds the weights of that epoch, not the last ones
   Eigen::MatrixXd Uv(2, static_cast<Eigen::Index>(d.validation.size())), Tv(1, Uv.cols());
   for (std::size_t c = 0; c < d.validation.size(); ++c) {
