@@ -42,13 +42,13 @@ x-bridge: &bridge
 # The command lines, once for both profiles.
 x-commands:
   training-physics: &training-physics
-    ["/softloop/build/bin/softloop-physics", "--domain", "0", "--log-level", "info", "--timeout", "30", "--model", "/softloop/deploy/configs/octopus-1section.pbtxt", "--dynamics", "second", "--state-rate", "100", "--step", "0.01", "--duration", "70", "--participants", "sensing,trainer", "--out", "/results/training/robot_state.csv"]
+    ["/softloop/build/bin/softloop-physics", "--domain", "0", "--log-level", "info", "--timeout", "30", "--model", "/softloop/deploy/configs/octopus-1section.pbtxt", "--dynamics", "second", "--state-rate", "100", "--step", "0.01", "--duration", "70", "--participants", "sensing,trainer", "--out", "/results/training/robot_state.csv", "--report", "/results/training/physics.report.json"]
   training-sensing: &training-sensing
     ["/softloop/build/bin/softloop-sensing", "--domain", "0", "--log-level", "info", "--timeout", "30", "--rate", "100", "--latency", "0", "--jitter", "0", "--noise-sigma", "0", "--drop", "0", "--seed", "6046679381703208637"]
   training-trainer: &training-trainer
     ["/softloop/build/bin/softloop-trainer", "--domain", "0", "--log-level", "info", "--timeout", "30", "--robot-model", "/softloop/deploy/configs/octopus-1section.pbtxt", "--rate", "100", "--latency", "0", "--duration", "70", "--epochs", "100", "--hidden-forward", "40", "--hidden-inverse", "30", "--divide", "random", "--seed", "4014835398188139893", "--out", "/results/training/models", "--report", "/results/training/trainer.report.json", "--progress", "/results/training/progress"]
   closed_loop-physics: &closed_loop-physics
-    ["/softloop/build/bin/softloop-physics", "--domain", "0", "--log-level", "info", "--timeout", "30", "--model", "/softloop/deploy/configs/octopus-1section.pbtxt", "--dynamics", "second", "--state-rate", "100", "--step", "0.01", "--duration", "20.01", "--participants", "sensing,planner,controller", "--out", "/results/closed_loop/robot_state.csv"]
+    ["/softloop/build/bin/softloop-physics", "--domain", "0", "--log-level", "info", "--timeout", "30", "--model", "/softloop/deploy/configs/octopus-1section.pbtxt", "--dynamics", "second", "--state-rate", "100", "--step", "0.01", "--duration", "20.01", "--participants", "sensing,planner,controller", "--out", "/results/closed_loop/robot_state.csv", "--report", "/results/closed_loop/physics.report.json"]
   closed_loop-sensing: &closed_loop-sensing
     ["/softloop/build/bin/softloop-sensing", "--domain", "0", "--log-level", "info", "--timeout", "30", "--rate", "100", "--latency", "0", "--jitter", "0", "--noise-sigma", "0", "--drop", "0", "--seed", "6046679381703208637"]
   closed_loop-planner: &closed_loop-planner

@@ -12,16 +12,20 @@ namespace softloop::control {
 
 class CommandDelay {
  public:
-  // tau [N] (one per tendon) takes effect at `due` [ns]; due must not decrease.
-  void push(cosim::SimTime due, std::vector<double> tau) { line_.push(due, std::move(tau)); }
+  // tau [N] (one per tendon) takes effect at `due` [ns]; due must not decrease. `measurement_time` [ns] is the
+  // sample time of the newest measurement tau reacts to (-1: none), carried in the TendonCommand.
+  void push(cosim::SimTime due, std::vector<double> tau, cosim::SimTime measurement_time = -1) {
+    line_.push(due, {std::move(tau), measurement_time});
+  }
 
   // Publishes every command due at or before t [ns]; returns how many.
   std::int64_t publish_due(cosim::SimTime t, cosim::StepOutputs& out) {
     due_.clear();
     line_.pop_due(t, due_);
-    for (auto& tau : due_) {
+    for (auto& d : due_) {
       cosim::TendonCommand c;
-      c.tension = std::move(tau);
+      c.tension = std::move(d.tau);
+      c.measurement_time_ns = d.measurement_time;
       out.publish(std::move(c));
     }
     return static_cast<std::int64_t>(due_.size());
@@ -30,8 +34,12 @@ class CommandDelay {
   bool empty() const { return line_.empty(); }
 
  private:
-  cosim::DelayLine<std::vector<double>> line_;
-  std::vector<std::vector<double>> due_;
+  struct Decided {
+    std::vector<double> tau;        // [N]
+    cosim::SimTime measurement_time;  // [ns]
+  };
+  cosim::DelayLine<Decided> line_;
+  std::vector<Decided> due_;
 };
 
 }  // namespace softloop::control

@@ -1,5 +1,6 @@
 #include "control/controller_node.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include <spdlog/spdlog.h>
@@ -56,6 +57,7 @@ void ControllerNode::on_step(const cosim::StepInputs& in, cosim::StepOutputs& ou
     }
   }
   for (const auto& p : in.poses) {
+    newest_measurement_ = std::max(newest_measurement_, p.sample_time_ns);
     controller_.on_measurement(p.sample_time_ns, p.delivery_time_ns,
                                Eigen::Vector3d(p.position[0], p.position[1], p.position[2]));
   }
@@ -70,7 +72,8 @@ void ControllerNode::on_step(const cosim::StepInputs& in, cosim::StepOutputs& ou
     next_ = newest + 1;
     const Command cmd = controller_.step(t_n);
     if (cmd.clamped) ++out.health().commands_clamped;
-    pending_.push(t_n + options_.latency_ns, std::vector<double>(cmd.tension.data(), cmd.tension.data() + cmd.tension.size()));
+    pending_.push(t_n + options_.latency_ns, std::vector<double>(cmd.tension.data(), cmd.tension.data() + cmd.tension.size()),
+                  newest_measurement_);
     if (csv_) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.9f", cosim::to_seconds(t_n));

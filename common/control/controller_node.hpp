@@ -57,6 +57,7 @@ class ControllerNode {
   cosim::RateGrid grid_;
   std::int64_t next_ = 0;  // index of the next control instant
   CommandDelay pending_;
+  cosim::SimTime newest_measurement_ = -1;  // [ns] sample time of the newest pose received
   std::ostream* csv_;
   NodeCounters counters_;
 };

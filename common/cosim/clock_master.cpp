@@ -49,8 +49,14 @@ ClockMaster::ClockMaster(std::unique_ptr<Transport> transport, MasterOptions opt
   transport_->advertise(Topic::robot_state);
   transport_->advertise(Topic::clock);
   transport_->advertise(Topic::status);
-  const Topic subs[] = {Topic::tendon_command, Topic::step_ack, Topic::status};
+  const Topic subs[] = {Topic::step_ack, Topic::status};
   inbox_.attach(*transport_, subs);
+  transport_->subscribe(Topic::tendon_command, [this](Message&& m) {
+    if (options_.real_time_factor && robot_id_of(m) == options_.robot_id) {
+      latency_.on_command(std::get<TendonCommand>(m).measurement_time_ns, steady_clock::now());
+    }
+    inbox_.receive(std::move(m));
+  });
 }
 
 ClockMaster::~ClockMaster() {
@@ -111,7 +117,9 @@ void ClockMaster::publish_state(Plant& plant, SimTime t, const PlantStep& step) 
   plant.read_state(state_);
   state_.solver_status = step.status;
   state_.solver_message = step.message.substr(0, 127);
+  const auto sent = steady_clock::now();
   transport_->publish(Message(state_));
+  if (options_.real_time_factor) latency_.on_state(t, sent);
   ++counters_.states;
   if (options_.on_state) options_.on_state(state_);
 }

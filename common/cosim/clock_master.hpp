@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "cosim/inbox.hpp"
+#include "cosim/loop_latency.hpp"
 #include "cosim/pacer.hpp"
 #include "cosim/participant.hpp"
 #include "cosim/plant.hpp"
@@ -69,6 +70,10 @@ class ClockMaster {
 
   RunResult run(Plant& plant, const std::function<bool()>& stop_requested);
   const MasterCounters& counters() const { return counters_; }
+  // [ns] the newest Clock's t_k
+  SimTime sim_time() const { return last_time_; }
+  // Real time: sense -> control -> command latency of the loop (cosim/loop_latency.hpp); empty in lockstep.
+  LatencySummary loop_latency() const { return latency_.summary(); }
   // The participants of the run, by stage then name (empty before the roster is complete).
   const std::vector<RosterEntry>& roster() const { return roster_; }
 
@@ -99,6 +104,7 @@ class ClockMaster {
   RobotState state_;
   SimTime last_time_ = 0;
   RateLimitedLog bad_command_log_;
+  LoopLatency latency_;
   std::vector<std::string> warned_sources_;
   // the run in progress
   bool lockstep_ = true;

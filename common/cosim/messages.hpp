@@ -62,6 +62,7 @@ struct TendonCommand {
   std::uint64_t seq = 0;
   std::string source;
   SimTime sim_time_ns = 0;             // [ns]
+  SimTime measurement_time_ns = -1;    // [ns] sample time of the newest pose it reacts to; -1: none
   std::vector<double> tension;         // [N] (n_tendons)
 };
 

@@ -58,6 +58,7 @@ msg::TendonCommand to_idl(const cosim::TendonCommand& m) {
   o.seq(m.seq);
   o.source(bounded(m.source, kName, "TendonCommand", "source"));
   o.sim_time_ns(m.sim_time_ns);
+  o.measurement_time_ns(m.measurement_time_ns);
   o.tension(bounded(m.tension, cosim::kMaxTendons, "TendonCommand", "tension"));
   return o;
 }
@@ -167,6 +168,7 @@ cosim::TendonCommand from_idl(const msg::TendonCommand& m) {
   o.seq = m.seq();
   o.source = m.source();
   o.sim_time_ns = m.sim_time_ns();
+  o.measurement_time_ns = m.measurement_time_ns();
   o.tension = m.tension();
   return o;
 }

@@ -53,6 +53,13 @@ void finish(std::vector<std::string>& a, const Launch& l) { a.insert(a.end(), l.
 
 }  // namespace
 
+ProcessSpec floor_command(const PhaseContext& ctx) {
+  return {"ping",
+          {(fs::path(ctx.bin_dir) / "softloop-ping").string(), "--domain", std::to_string(ctx.domain), "--count", "500",
+           "--report", PhaseFiles::report(ctx.phase_dir, "ping")},
+          PhaseFiles::log(ctx.phase_dir, "ping")};
+}
+
 std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, const PhaseContext& ctx) {
   const Processes p = effective_processes(s, phase);
   const Time t = effective_time(s);
@@ -70,7 +77,8 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
     for (std::size_t i = 1; i < names.size(); ++i) participants += (i > 1 ? "," : "") + names[i];
     a.insert(a.end(), {"--model", o.has_model_file() ? o.model_file() : s.robot_model(), "--dynamics", o.dynamics(), "--state-rate", num(o.rate_hz()),
                        "--step", num(t.macro_step_s()), "--duration", num(phase_duration_s(s, phase)),
-                       "--participants", participants, "--out", PhaseFiles::robot_state_csv(ctx.phase_dir)});
+                       "--participants", participants, "--out", PhaseFiles::robot_state_csv(ctx.phase_dir),
+                       "--report", PhaseFiles::report(ctx.phase_dir, "physics")});
     if (t.mode() == REAL_TIME) a.insert(a.end(), {"--real-time", num(t.real_time_factor())});
     finish(a, o.launch());
     spec("physics", a);

@@ -41,6 +41,9 @@ struct PhaseFiles {
 // Per-process seeds, derived from the scenario's: the same in every phase, so TRACK phases share their paths.
 std::uint64_t process_seed(std::uint64_t scenario_seed, const std::string& process);
 
+// softloop-ping on the phase's domain (the transport floor, run before a real-time phase; report "ping").
+ProcessSpec floor_command(const PhaseContext& ctx);
+
 std::vector<ProcessSpec> phase_commands(const scenario::Scenario& s, const scenario::Phase& phase,
                                         const PhaseContext& ctx);
 

@@ -52,6 +52,7 @@ struct PhaseResult {
   std::optional<TrackingError> tracking;
   std::string models_dir, dataset_file, tracking_csv;
   std::vector<std::string> leftover_processes, leftover_shm;
+  std::string floor_report;  // softloop-ping's ProcessReport JSON (real-time phases)
 };
 
 // A progress file (app::ProgressFile): the simulated time [s], then an optional detail line.
@@ -96,6 +97,25 @@ PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const Ph
       static_cast<long>(1000 * (s.has_stop_grace_s() ? s.stop_grace_s() : 5.0)));
   const auto t0 = Clock::now();
   const std::set<std::string> shm_before = shm_snapshot();
+
+  if (time.mode() == REAL_TIME) {
+    // The transport floor on this domain, measured before the phase's processes start (a few hundred ms).
+    ProcessGroup ping;
+    const ProcessSpec spec = floor_command(ctx);
+    try {
+      ping.start(spec);
+      const auto deadline = Clock::now() + std::chrono::seconds(60);
+      while (ping.any_running() && Clock::now() < deadline && !app::stop_requested()) {
+        ping.poll();
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      ping.stop_all(std::chrono::milliseconds(1000));
+      r.floor_report = read_file(PhaseFiles::report(ctx.phase_dir, "ping"));
+    } catch (const std::exception& e) {
+      spdlog::warn("phase {}: cannot measure the transport floor: {}", phase.name(), e.what());
+    }
+    if (r.floor_report.empty()) spdlog::warn("phase {}: no transport floor measured; see {}", phase.name(), spec.log_path);
+  }
 
   ProcessGroup group;
   std::vector<ProcessSpec> specs = phase_commands(s, phase, ctx);
@@ -229,6 +249,26 @@ run_summary::PhaseSummary phase_summary(const PhaseResult& r) {
     if (it != r.reports.end() && !google::protobuf::util::JsonStringToMessage(it->second, ps.mutable_report()).ok()) {
       spdlog::warn("phase {}: the report of {} is not a ProcessReport; left out of summary.json", r.name, proc.name);
       ps.clear_report();
+    }
+  }
+  const auto physics = p.processes().find("physics");
+  if (physics != p.processes().end() && physics->second.has_report()) {
+    const auto& c = physics->second.report().counters();
+    const auto counter = [](const auto& map, const char* key) {
+      const auto it = map.find(key);
+      return it == map.end() ? 0.0 : static_cast<double>(it->second);
+    };
+    if (counter(c, "loop_latency_samples") > 0) {
+      run_summary::LoopLatency& l = *p.mutable_latency_us();
+      l.set_samples(static_cast<std::uint64_t>(counter(c, "loop_latency_samples")));
+      l.set_p50(counter(c, "loop_latency_p50_ns") / 1e3);
+      l.set_p99(counter(c, "loop_latency_p99_ns") / 1e3);
+      l.set_max(counter(c, "loop_latency_max_ns") / 1e3);
+      scenario::ProcessReport floor;
+      if (!r.floor_report.empty() && google::protobuf::util::JsonStringToMessage(r.floor_report, &floor).ok()) {
+        l.set_floor_one_way(counter(floor.counters(), "one_way_p50_ns") / 1e3);
+        l.set_floor_one_way_p99(counter(floor.counters(), "one_way_p99_ns") / 1e3);
+      }
     }
   }
   for (const auto& l : r.leftover_processes) p.add_leftover_processes(l);

@@ -1,6 +1,8 @@
 // softloop-physics: the clock master. Loads a rod model, integrates it (sim::Simulator), applies validated
 // TendonCommands with zero-order hold, publishes RobotState and Clock, in lockstep or real time
 // (cosim/clock_master.hpp).
+#include <cmath>
+#include <cstdint>
 #include <optional>
 #include <sstream>
 
@@ -9,6 +11,7 @@
 
 #include "app/atomic_file.hpp"
 #include "app/logging.hpp"
+#include "app/report.hpp"
 #include "app/shutdown.hpp"
 #include "cosim/clock_master.hpp"
 #include "dds/cli.hpp"
@@ -22,7 +25,7 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   dds::ServiceOptions service;
   cosim::MasterOptions m;
-  std::string model_path, out_path, participants;
+  std::string model_path, out_path, participants, report_path;
   sim::SolverOptions solver;
   double step_s = 0.01, duration_s = 0.0, real_time = 0.0;
   std::optional<double> rel_tol, abs_tol;
@@ -56,6 +59,7 @@ int main(int argc, char** argv) {
       ->transform(CLI::CheckedTransformer(std::map<std::string, cosim::SolverFailurePolicy>{
           {"stop", cosim::SolverFailurePolicy::stop}, {"reset", cosim::SolverFailurePolicy::reset}}))
       ->default_str("stop");
+  cli.add_option("--report", report_path, "write the run's counters here when it ends (JSON, for softloop-run)");
   cli.add_option("--out", out_path, "also write every published state to this CSV (t,x,y,z,qw,qx,qy,qz,T...,q...)");
   CLI11_PARSE(cli, argc, argv);
 
@@ -110,6 +114,21 @@ int main(int argc, char** argv) {
                  c.steps, c.states, c.commands_received, c.commands_rejected, c.commands_clamped, c.solver_failures,
                  c.deadline_misses, wall, c.loop_seconds, c.plant_seconds, c.wait_seconds);
     if (file && r.outcome != cosim::RunOutcome::failed) file->commit();
+    const cosim::LatencySummary lat = master.loop_latency();
+    const auto ns = [](double us) { return static_cast<std::int64_t>(std::llround(us * 1e3)); };
+    app::write_report(report_path, "physics",
+                      {{"steps", static_cast<std::int64_t>(c.steps)}, {"states", static_cast<std::int64_t>(c.states)},
+                       {"commands_received", static_cast<std::int64_t>(c.commands_received)},
+                       {"commands_rejected", static_cast<std::int64_t>(c.commands_rejected)},
+                       {"commands_clamped", static_cast<std::int64_t>(c.commands_clamped)},
+                       {"solver_failures", static_cast<std::int64_t>(c.solver_failures)},
+                       {"deadline_misses", static_cast<std::int64_t>(c.deadline_misses)},
+                       {"plant_ns", ns(c.plant_seconds * 1e6)}, {"wait_ns", ns(c.wait_seconds * 1e6)},
+                       {"loop_ns", ns(c.loop_seconds * 1e6)},
+                       {"loop_latency_samples", static_cast<std::int64_t>(lat.samples)},
+                       {"loop_latency_p50_ns", ns(lat.p50_us)}, {"loop_latency_p99_ns", ns(lat.p99_us)},
+                       {"loop_latency_max_ns", ns(lat.max_us)}},
+                      cosim::to_seconds(master.sim_time()));
     return cosim::exit_code(r);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

@@ -27,10 +27,10 @@
 
 #include "app/shutdown.hpp"
 #include "cosim/clock_master.hpp"
-#include "cosim/inbox.hpp"
 #include "cosim/lockstep.hpp"
 #include "cosim/participant.hpp"
 #include "dds/dds_transport.hpp"
+#include "dds/ping.hpp"
 
 using namespace softloop;
 using std::chrono::steady_clock;
@@ -45,12 +45,16 @@ struct Options {
   std::string profiles;
 };
 
-std::unique_ptr<cosim::Transport> transport(const Options& o, const std::string& name) {
+dds::DomainOptions domain_options(const Options& o, const std::string& name) {
   dds::DomainOptions d;
   d.domain_id = o.domain;
   d.profiles_file = o.profiles;
   d.participant_name = name;
-  return dds::make_transport(d);
+  return d;
+}
+
+std::unique_ptr<cosim::Transport> transport(const Options& o, const std::string& name) {
+  return dds::make_transport(domain_options(o, name));
 }
 
 // A plant that costs nothing: 6 DoF, 3 tendons, at rest.
@@ -69,35 +73,6 @@ class NullPlant final : public cosim::Plant {
  private:
   std::vector<double> tension_;
 };
-
-// Child: answers Clock(k) with StepAck(k), from the waiting thread.
-int run_echo(const Options& o) {
-  auto t = transport(o, "cosim_bench-echo");
-  cosim::Inbox inbox("bench");
-  t->advertise(cosim::Topic::step_ack);
-  const cosim::Topic subs[] = {cosim::Topic::clock};
-  inbox.attach(*t, subs);
-  std::uint64_t next = 0;
-  while (!app::stop_requested()) {
-    const auto end = cosim::wait_on(inbox, [&] { return inbox.clock && inbox.clock->step >= next; },
-                                    steady_clock::now() + std::chrono::seconds(30), std::chrono::milliseconds(1000),
-                                    nullptr, [] { return app::stop_requested(); });
-    if (end != cosim::WaitEnd::ready) break;
-    cosim::StepAck a;
-    a.robot_id = "bench";
-    a.participant = "echo";
-    {
-      std::lock_guard lock(inbox.mutex);
-      a.step = inbox.clock->step;
-    }
-    t->publish(cosim::Message(a));
-    if (a.step == static_cast<std::uint64_t>(o.pings)) break;
-    next = a.step + 1;
-  }
-  t->flush(std::chrono::milliseconds(500));
-  t->close();
-  return 0;
-}
 
 // Child: one lockstep participant of the demo's tracking phase.
 int run_participant(const Options& o) {
@@ -173,43 +148,12 @@ class Child {
   pid_t pid_ = -1;
 };
 
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
-}
-
-struct Floor {
-  double p50_us = 0, p99_us = 0;  // one way
-};
-
-// Ping: Clock(k) out, StepAck(k) back; the first 100 round trips warm up and are not counted.
-Floor measure_floor(const Options& o) {
+// Ping-pong with a child echo (dds/ping.hpp).
+dds::PingResult measure_floor(const Options& o) {
   Child echo(o, "echo");
-  auto t = transport(o, "cosim_bench-ping");
-  cosim::Inbox inbox("bench");
-  t->advertise(cosim::Topic::clock);
-  const cosim::Topic subs[] = {cosim::Topic::step_ack};
-  inbox.attach(*t, subs);
-  const int warmup = 100;
-  std::vector<double> one_way_us;
-  for (int k = 0; k <= o.pings; ++k) {
-    cosim::Clock c;
-    c.robot_id = "bench";
-    c.step = static_cast<std::uint64_t>(k);
-    const auto t0 = steady_clock::now();
-    t->publish(cosim::Message(c));
-    // the first ping waits for discovery
-    const auto end = cosim::wait_on(
-        inbox, [&] { return inbox.acks.count("echo") && inbox.acks.at("echo").step >= c.step; },
-        steady_clock::now() + std::chrono::seconds(k == 0 ? 30 : 5), std::chrono::milliseconds(100),
-        k == 0 ? std::function<void()>([&] { t->publish(cosim::Message(c)); }) : nullptr, nullptr);
-    if (end != cosim::WaitEnd::ready) throw std::runtime_error("no answer to ping " + std::to_string(k));
-    const double rtt = std::chrono::duration<double, std::micro>(steady_clock::now() - t0).count();
-    if (k > warmup) one_way_us.push_back(rtt / 2);
-  }
+  const dds::PingResult r = dds::ping(domain_options(o, "cosim_bench-ping"), o.pings);
   echo.wait();
-  t->close();
-  return {percentile(one_way_us, 0.5), percentile(one_way_us, 0.99)};
+  return r;
 }
 
 struct Lockstep {
@@ -258,14 +202,14 @@ int main(int argc, char** argv) {
   app::install_stop_handlers();
   spdlog::set_level(spdlog::level::warn);
   try {
-    if (o.role == "echo") return run_echo(o);
+    if (o.role == "echo") return dds::run_echo(domain_options(o, "cosim_bench-echo"), o.pings, [] { return app::stop_requested(); });
     if (o.role != "main") return run_participant(o);
     if (o.domain == 0) o.domain = 1 + static_cast<int>(getpid() % 232);
-    const Floor f = measure_floor(o);
+    const dds::PingResult ping = measure_floor(o);
     const Lockstep l = measure_lockstep(o);
     const double overhead_us = (l.wall_s - l.plant_s) / static_cast<double>(l.steps) * 1e6;
-    const double ratio = overhead_us / (l.hops * f.p50_us);
-    std::printf("transport floor: one way p50 %.1f us, p99 %.1f us (%d round trips)\n", f.p50_us, f.p99_us, o.pings);
+    const double ratio = overhead_us / (l.hops * ping.one_way_p50_us);
+    std::printf("transport floor: one way p50 %.1f us, p99 %.1f us (%d round trips)\n", ping.one_way_p50_us, ping.one_way_p99_us, o.pings);
     std::printf("lockstep: %llu steps in %.3f s (plant %.3f s, waiting %.3f s), %d hops per step\n",
                 static_cast<unsigned long long>(l.steps), l.wall_s, l.plant_s, l.wait_s, l.hops);
     std::printf("overhead %.1f us per step = %.2f x (hops x one-way latency); %.1f x real time without physics\n",
@@ -274,7 +218,7 @@ int main(int argc, char** argv) {
         "{\"one_way_latency_us\": %.2f, \"one_way_latency_p99_us\": %.2f, \"hops_per_step\": %d, "
         "\"overhead_per_step_us\": %.2f, \"overhead_ratio\": %.3f, \"steps\": %llu, \"wall_s\": %.4f, "
         "\"plant_s\": %.4f}\n",
-        f.p50_us, f.p99_us, l.hops, overhead_us, ratio, static_cast<unsigned long long>(l.steps), l.wall_s,
+        ping.one_way_p50_us, ping.one_way_p99_us, l.hops, overhead_us, ratio, static_cast<unsigned long long>(l.steps), l.wall_s,
         l.plant_s);
     return 0;
   } catch (const std::exception& e) {
