@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools   # Fast DDS 2.9, Fast CDR 1.0, fastddsgen 2.3
   libeigen3-dev                                             # Eigen 3.4
-  libsundials-dev                                           # SUNDIALS 6.4 (CVODE, KINSOL)
+  libsundials-dev                                           # SUNDIALS 6.4 (ARKODE, CVODE, KINSOL)
   libprotobuf-dev protobuf-compiler                         # Protobuf 3.21
   libspdlog-dev libcli11-dev                                # logging, command lines
   libssl-dev                                                # OpenSSL 3.0 (SHA-256 of datasets)

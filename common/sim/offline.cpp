@@ -6,6 +6,7 @@
 #include "cosim/tension_schedule.hpp"
 #include "rod/config.hpp"
 #include "rod/kinematics.hpp"
+#include "sim/initial_state.hpp"
 #include "sim/statics.hpp"
 
 #include <Eigen/Geometry>
@@ -114,19 +115,23 @@ TensionSchedule parse_step(const std::string& spec, const rod::RodModel& model) 
 
 namespace {
 
-std::string csv_header(const rod::RodModel& model) {
+std::string csv_header(const rod::RodModel& model, bool rates) {
   std::string h = "t,x,y,z,qw,qx,qy,qz";
   for (int i = 0; i < model.n_tendons(); ++i) h += ",T" + std::to_string(i);
   for (int i = 0; i < model.n_q(); ++i) h += ",q" + std::to_string(i);
+  if (rates)
+    for (int i = 0; i < model.n_q(); ++i) h += ",qd" + std::to_string(i);
   return h;
 }
 
+// q_dot: empty, or the rates written after q
 void write_row(std::ostream& out, double t, const Eigen::Vector3d& p, const Eigen::Quaterniond& o,
-               const Eigen::VectorXd& T, const Eigen::VectorXd& q) {
+               const Eigen::VectorXd& T, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot = Eigen::VectorXd()) {
   out << cell(t) << ',' << cell(p.x()) << ',' << cell(p.y()) << ',' << cell(p.z()) << ',' << cell(o.w()) << ','
       << cell(o.x()) << ',' << cell(o.y()) << ',' << cell(o.z());
   for (int i = 0; i < T.size(); ++i) out << ',' << cell(T(i));
   for (int i = 0; i < q.size(); ++i) out << ',' << cell(q(i));
+  for (int i = 0; i < q_dot.size(); ++i) out << ',' << cell(q_dot(i));
   out << '\n';
 }
 
@@ -152,6 +157,7 @@ OfflineSummary run_offline(const OfflineOptions& o) {
 
   if (o.statics) {
     if (o.inputs_path || o.step) throw InputError("--statics: takes --tensions, not --inputs or --step");
+    if (o.initial != "rest") throw InputError("--statics: takes no --initial (it solves for the equilibrium)");
     const Eigen::VectorXd T = o.tensions ? parse_tensions(*o.tensions, *model, "--tensions")
                                          : Eigen::VectorXd(Eigen::VectorXd::Zero(model->n_tendons()));
     const auto file = open_output(o.out_path);
@@ -160,9 +166,10 @@ OfflineSummary run_offline(const OfflineOptions& o) {
     summary.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
     if (!r.ok) throw std::runtime_error("statics failed: " + r.message);
     const lie::Pose g = rod::tip_pose(*model, r.q);
-    file->stream() << csv_header(*model) << '\n';
+    file->stream() << csv_header(*model, o.rates) << '\n';
     Eigen::Quaterniond orientation(Eigen::Matrix3d(g.topLeftCorner<3, 3>()));
-    write_row(file->stream(), 0.0, g.topRightCorner<3, 1>(), orientation.normalized(), T, r.q);
+    write_row(file->stream(), 0.0, g.topRightCorner<3, 1>(), orientation.normalized(), T, r.q,
+              o.rates ? Eigen::VectorXd(Eigen::VectorXd::Zero(model->n_q())) : Eigen::VectorXd());
     file->commit();
     summary.mode = "statics";
     summary.rows = 1;
@@ -181,8 +188,11 @@ OfflineSummary run_offline(const OfflineOptions& o) {
   if (o.step) schedule = parse_step(*o.step, *model);
 
   const auto file = open_output(o.out_path);
-  Simulator sim(model, {.dynamics = o.dynamics, .rel_tol = o.rel_tol, .abs_tol = o.abs_tol, .rate_abs_tol = o.rate_abs_tol});
-  file->stream() << csv_header(*model) << '\n';
+  Simulator sim(model, {.dynamics = o.dynamics, .method = o.method, .rel_tol = o.rel_tol, .abs_tol = o.abs_tol,
+                        .rate_abs_tol = o.rate_abs_tol});
+  const InitialState start = initial_state(o.initial, *model, sim.equilibrium());
+  sim.set_state(start.q, start.q_dot);
+  file->stream() << csv_header(*model, o.rates) << '\n';
   const int m = model->n_tendons();
   const long n_out = std::lround(std::floor(o.duration / o.dt_out + 1e-9));
   // events: output times k dt_out and input change times, merged
@@ -194,7 +204,8 @@ OfflineSummary run_offline(const OfflineOptions& o) {
   sim.set_tensions(schedule.at(0.0, m));
   auto write_current = [&] {
     const TipPose p = sim.tip_pose();
-    write_row(file->stream(), sim.time(), p.position, p.orientation, sim.tensions(), sim.q());
+    write_row(file->stream(), sim.time(), p.position, p.orientation, sim.tensions(), sim.q(),
+              o.rates ? sim.q_dot() : Eigen::VectorXd());
     ++summary.rows;
   };
   write_current();

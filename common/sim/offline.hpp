@@ -46,6 +46,9 @@ struct OfflineOptions {
   double rel_tol = 1e-4;
   double abs_tol = 1e-6;
   double rate_abs_tol = -1.0;  // < 0: 1e4 abs_tol
+  std::string initial = "rest";  // rest | straight | a CSV file (sim/initial_state.hpp); the first output row
+  bool rates = false;            // also write the rates qd0..qd{n-1} [1/s] (a file --initial can restart from)
+  Method method = Method::esdirk;
   bool statics = false;
   std::optional<std::string> tensions;  // for statics
   bool (*should_stop)() = nullptr;      // polled every output row: true aborts the run (no file left)
@@ -62,7 +65,8 @@ struct OfflineSummary {
   std::string out;
 };
 
-// Runs it and writes the CSV: header t,x,y,z,qw,qx,qy,qz,T0..T{m-1},q0..q{n-1}. Throws InputError for bad
+// Runs it and writes the CSV: header t,x,y,z,qw,qx,qy,qz,T0..T{m-1},q0..q{n-1} (then qd0..qd{n-1} with
+// rates); its first row is the initial state. Throws InputError for bad
 // input and std::runtime_error for a solver failure; in both cases no file is left at out_path.
 OfflineSummary run_offline(const OfflineOptions& options);
 

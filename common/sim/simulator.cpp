@@ -16,6 +16,7 @@
 #include <Eigen/Cholesky>
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -37,15 +38,17 @@ struct Simulator::Impl {
   double t = 0.0;
   bool need_reinit = true;
   bool failed = false;
-  SolverStats totals;  // counters of finished CVODE runs (CVodeReInit resets CVODE's own)
+  SolverStats totals;  // counters of finished CVODE runs (CVodeReInit resets CVODE's own; ARKStepReset does not)
 
   // Declared in creation order, so destroyed in reverse: CVODE first, the context last.
   sundials::Context ctx;
   sundials::Vector y;
   sundials::Matrix A;
   sundials::LinearSolver LS;
-  sundials::CVodeMem cvode;
+  sundials::CVodeMem cvode;  // Method::bdf
+  sundials::ARKStepMem ark;  // Method::esdirk
   std::string last_cvode_error;
+  bool fresh_step_size = true;  // the next reinit() lets the integrator choose its first step anew
 
   Impl(std::shared_ptr<const rod::RodModel> m, SolverOptions o)
       : model_ptr(std::move(m)), model(*model_ptr), options(o), n(model.n_q()),
@@ -137,6 +140,10 @@ struct Simulator::Impl {
     }
   }
 
+  static int ark_rhs_callback(realtype, N_Vector y_in, N_Vector y_dot, void* user) {
+    return rhs_callback(0.0, y_in, y_dot, user);
+  }
+
   static int rhs_callback(realtype, N_Vector y_in, N_Vector y_dot, void* user) {
     try {
       return static_cast<Impl*>(user)->rhs(N_VGetArrayPointer(y_in), N_VGetArrayPointer(y_dot));
@@ -153,33 +160,69 @@ struct Simulator::Impl {
   }
 
   void setup() {
-    using sundials::check;
     y = sundials::serial_vector(n_state, ctx);
     write_state();
-    cvode.reset(sundials::check_created(CVodeCreate(CV_BDF, ctx), "CVodeCreate"));
-    check(CVodeInit(cvode.get(), rhs_callback, t, y.get()), "CVodeInit");
-    check(CVodeSetUserData(cvode.get(), this), "CVodeSetUserData");
-    if (options.dynamics == Dynamics::second_order) {
-      const double rate_abs_tol = options.rate_abs_tol < 0.0 ? 1e4 * options.abs_tol : options.rate_abs_tol;
-      const sundials::Vector atol = sundials::serial_vector(n_state, ctx);
-      Eigen::Map<Eigen::VectorXd> a(N_VGetArrayPointer(atol.get()), n_state);
-      a.head(n).setConstant(options.abs_tol);
-      a.tail(n).setConstant(rate_abs_tol);
-      check(CVodeSVtolerances(cvode.get(), options.rel_tol, atol.get()), "CVodeSVtolerances");
-    } else {
-      check(CVodeSStolerances(cvode.get(), options.rel_tol, options.abs_tol), "CVodeSStolerances");
-    }
-    check(CVodeSetMaxNumSteps(cvode.get(), options.max_steps), "CVodeSetMaxNumSteps");
-    check(CVodeSetErrHandlerFn(cvode.get(), error_callback, this), "CVodeSetErrHandlerFn");
     A.reset(sundials::check_created(SUNDenseMatrix(n_state, n_state, ctx), "SUNDenseMatrix"));
     // second order with the analytic Newton matrix: the block (Schur complement) solver; else dense LU
     LS.reset(sundials::check_created(options.dynamics == Dynamics::second_order && options.analytic_jacobian
                                          ? make_block_linear_solver(n, ctx)
                                          : SUNLinSol_Dense(y.get(), A.get(), ctx),
                                      "linear solver creation"));
+    if (options.method == Method::bdf)
+      setup_cvode();
+    else
+      setup_arkstep();
+    need_reinit = false;
+  }
+
+  // Absolute tolerances: abs_tol on q, rate_abs_tol on q_dot (second order).
+  sundials::Vector absolute_tolerances() {
+    const double rate_abs_tol = options.rate_abs_tol < 0.0 ? 1e4 * options.abs_tol : options.rate_abs_tol;
+    sundials::Vector atol = sundials::serial_vector(n_state, ctx);
+    Eigen::Map<Eigen::VectorXd> a(N_VGetArrayPointer(atol.get()), n_state);
+    a.head(n).setConstant(options.abs_tol);
+    if (options.dynamics == Dynamics::second_order) a.tail(n).setConstant(rate_abs_tol);
+    return atol;
+  }
+
+  void setup_cvode() {
+    using sundials::check;
+    cvode.reset(sundials::check_created(CVodeCreate(CV_BDF, ctx), "CVodeCreate"));
+    check(CVodeInit(cvode.get(), rhs_callback, t, y.get()), "CVodeInit");
+    check(CVodeSetUserData(cvode.get(), this), "CVodeSetUserData");
+    const sundials::Vector atol = absolute_tolerances();
+    check(CVodeSVtolerances(cvode.get(), options.rel_tol, atol.get()), "CVodeSVtolerances");
+    check(CVodeSetMaxNumSteps(cvode.get(), options.max_steps), "CVodeSetMaxNumSteps");
+    check(CVodeSetErrHandlerFn(cvode.get(), error_callback, this), "CVodeSetErrHandlerFn");
     check(CVodeSetLinearSolver(cvode.get(), LS.get(), A.get()), "CVodeSetLinearSolver");
     if (options.analytic_jacobian) check(CVodeSetJacFn(cvode.get(), jac_callback), "CVodeSetJacFn");
-    need_reinit = false;
+  }
+
+  // ARKStep, fully implicit (y' = f_I(t, y), no explicit part), an L-stable stiffly accurate ESDIRK table.
+  void setup_arkstep() {
+    using sundials::check;
+    ARKODE_DIRKTableID table = ARKODE_ESDIRK436L2SA_6_3_4;
+    if (options.esdirk_order == 3) table = ARKODE_ESDIRK324L2SA_4_2_3;
+    if (options.esdirk_order == 5) table = ARKODE_ESDIRK547L2SA2_7_4_5;
+    ark.reset(sundials::check_created(ARKStepCreate(nullptr, ark_rhs_callback, t, y.get(), ctx), "ARKStepCreate"));
+    check(ARKStepSetUserData(ark.get(), this), "ARKStepSetUserData");
+    check(ARKStepSetTableNum(ark.get(), table, ARKODE_ERK_NONE), "ARKStepSetTableNum");
+    const sundials::Vector atol = absolute_tolerances();
+    double tol_scale = 1.0;
+    if (const char* v = std::getenv("SOFTLOOP_ARK_TOLSCALE")) tol_scale = std::atof(v);
+    N_VScale(tol_scale, atol.get(), atol.get());
+    check(ARKStepSVtolerances(ark.get(), options.rel_tol * tol_scale, atol.get()), "ARKStepSVtolerances");
+    check(ARKStepSetMaxNumSteps(ark.get(), options.max_steps), "ARKStepSetMaxNumSteps");
+    check(ARKStepSetErrHandlerFn(ark.get(), error_callback, this), "ARKStepSetErrHandlerFn");
+    check(ARKStepSetLinearSolver(ark.get(), LS.get(), A.get()), "ARKStepSetLinearSolver");
+    if (options.analytic_jacobian) check(ARKStepSetJacFn(ark.get(), jac_callback), "ARKStepSetJacFn");
+    if (const char* v = std::getenv("SOFTLOOP_ARK_DEDUCE")) check(ARKStepSetDeduceImplicitRhs(ark.get(), std::atoi(v)), "deduce");
+    if (const char* v = std::getenv("SOFTLOOP_ARK_LINEAR")) check(ARKStepSetLinear(ark.get(), std::atoi(v)), "linear");
+    if (const char* v = std::getenv("SOFTLOOP_ARK_PREDICTOR")) check(ARKStepSetPredictorMethod(ark.get(), std::atoi(v)), "pred");
+    if (const char* v = std::getenv("SOFTLOOP_ARK_MSBP")) check(ARKStepSetLSetupFrequency(ark.get(), std::atoi(v)), "msbp");
+    if (const char* v = std::getenv("SOFTLOOP_ARK_MSBJ")) check(ARKStepSetJacEvalFrequency(ark.get(), std::atol(v)), "msbj");
+    if (const char* v = std::getenv("SOFTLOOP_ARK_NLSCOEF")) check(ARKStepSetNonlinConvCoef(ark.get(), std::atof(v)), "nlscoef");
+    if (const char* v = std::getenv("SOFTLOOP_ARK_ADAPT")) check(ARKStepSetAdaptivityMethod(ark.get(), std::atoi(v), 1, 0, nullptr), "adapt");
   }
 
   void write_state() {
@@ -194,29 +237,49 @@ struct Simulator::Impl {
     if (options.dynamics == Dynamics::second_order) q_dot = Eigen::Map<const Eigen::VectorXd>(p + n, n);
   }
 
-  SolverStats cvode_counters() const {
+  SolverStats counters() const {
     using sundials::check;
     SolverStats s;
-    long nfe = 0, nfeLS = 0, nje = 0, nst = 0;
-    check(CVodeGetNumSteps(cvode.get(), &nst), "CVodeGetNumSteps");
-    check(CVodeGetNumRhsEvals(cvode.get(), &nfe), "CVodeGetNumRhsEvals");
-    check(CVodeGetNumLinRhsEvals(cvode.get(), &nfeLS), "CVodeGetNumLinRhsEvals");
-    check(CVodeGetNumJacEvals(cvode.get(), &nje), "CVodeGetNumJacEvals");
+    long nfe = 0, nfi = 0, nfeLS = 0, nje = 0, nst = 0, nsetups = 0;
+    if (options.method == Method::bdf) {
+      check(CVodeGetNumSteps(cvode.get(), &nst), "CVodeGetNumSteps");
+      check(CVodeGetNumRhsEvals(cvode.get(), &nfi), "CVodeGetNumRhsEvals");
+      check(CVodeGetNumLinRhsEvals(cvode.get(), &nfeLS), "CVodeGetNumLinRhsEvals");
+      check(CVodeGetNumJacEvals(cvode.get(), &nje), "CVodeGetNumJacEvals");
+      check(CVodeGetNumLinSolvSetups(cvode.get(), &nsetups), "CVodeGetNumLinSolvSetups");
+    } else {
+      check(ARKStepGetNumSteps(ark.get(), &nst), "ARKStepGetNumSteps");
+      check(ARKStepGetNumRhsEvals(ark.get(), &nfe, &nfi), "ARKStepGetNumRhsEvals");
+      check(ARKStepGetNumLinRhsEvals(ark.get(), &nfeLS), "ARKStepGetNumLinRhsEvals");
+      check(ARKStepGetNumJacEvals(ark.get(), &nje), "ARKStepGetNumJacEvals");
+      check(ARKStepGetNumLinSolvSetups(ark.get(), &nsetups), "ARKStepGetNumLinSolvSetups");
+    }
     s.steps = nst;
-    s.rhs_evals = nfe + nfeLS;
+    s.rhs_evals = nfe + nfi + nfeLS;
     s.jac_evals = nje;
+    s.lin_setups = nsetups;
     return s;
   }
 
-  // Restarts CVODE at (t, q, q_dot); throws (caught by Simulator::advance) if CVODE refuses.
+  // Restarts the integrator at (t, q, q_dot); throws (caught by Simulator::advance) if SUNDIALS refuses.
+  //   BDF: CVodeReInit (its counters restart: added to the totals first).
+  //   ESDIRK: ARKStepReset (counters, step size and Newton matrix kept; the first stage's f(t, y) is recomputed
+  //           with the current input).
   void reinit() {
-    const SolverStats c = cvode_counters();
-    totals.steps += c.steps;
-    totals.rhs_evals += c.rhs_evals;
-    totals.jac_evals += c.jac_evals;
     write_state();
-    sundials::check(CVodeReInit(cvode.get(), t, y.get()), "CVodeReInit");
+    if (options.method == Method::bdf) {
+      const SolverStats c = counters();
+      totals.steps += c.steps;
+      totals.rhs_evals += c.rhs_evals;
+      totals.jac_evals += c.jac_evals;
+      totals.lin_setups += c.lin_setups;
+      sundials::check(CVodeReInit(cvode.get(), t, y.get()), "CVodeReInit");
+    } else {
+      if (fresh_step_size) sundials::check(ARKStepSetInitStep(ark.get(), 0.0), "ARKStepSetInitStep");
+      sundials::check(ARKStepReset(ark.get(), t, y.get()), "ARKStepReset");
+    }
     need_reinit = false;
+    fresh_step_size = false;
   }
 
   StepResult advance(double dt) {
@@ -225,14 +288,22 @@ struct Simulator::Impl {
       return {StepStatus::solver_failure, "advance: dt = " + std::to_string(dt) + ": must be finite and > 0"};
     if (need_reinit) reinit();
     const double t_target = t + dt;
-    sundials::check(CVodeSetStopTime(cvode.get(), t_target), "CVodeSetStopTime");
     double t_reached = t;
     last_cvode_error.clear();
-    const int flag = CVode(cvode.get(), t_target, y.get(), &t_reached, CV_NORMAL);
+    int flag = 0;
+    std::string solver_name;
+    if (options.method == Method::bdf) {
+      sundials::check(CVodeSetStopTime(cvode.get(), t_target), "CVodeSetStopTime");
+      flag = CVode(cvode.get(), t_target, y.get(), &t_reached, CV_NORMAL);
+      if (flag < 0) solver_name = "CVODE " + sundials::take_flag_name(CVodeGetReturnFlagName(flag), "failure");
+    } else {
+      sundials::check(ARKStepSetStopTime(ark.get(), t_target), "ARKStepSetStopTime");
+      flag = ARKStepEvolve(ark.get(), t_target, y.get(), &t_reached, ARK_NORMAL);
+      if (flag < 0) solver_name = "ARKStep " + sundials::take_flag_name(ARKStepGetReturnFlagName(flag), "failure");
+    }
     if (flag < 0) {
       failed = true;
-      std::string msg = "CVODE " + sundials::take_flag_name(CVodeGetReturnFlagName(flag), "failure") + " at t = " +
-                        std::to_string(t_reached) + " s";
+      std::string msg = solver_name + " at t = " + std::to_string(t_reached) + " s";
       if (!last_cvode_error.empty()) msg += ": " + last_cvode_error;
       spdlog::warn("simulator: {}", msg);
       t = t_reached;
@@ -254,6 +325,8 @@ struct Simulator::Impl {
 std::string to_string(Dynamics dynamics) {
   return dynamics == Dynamics::first_order ? "first_order" : "second_order";
 }
+
+std::string to_string(Method method) { return method == Method::bdf ? "bdf" : "esdirk"; }
 
 Simulator::Simulator(std::shared_ptr<const rod::RodModel> model, SolverOptions options) {
   if (!model) throw std::invalid_argument("Simulator: null model");
@@ -286,7 +359,8 @@ void Simulator::set_tensions(const Eigen::VectorXd& tension) {
   }
   if (tension != impl_->tension) {
     impl_->tension = tension;
-    if (impl_->options.reinit_on_input_change) impl_->need_reinit = true;
+    // a one-step method must at least recompute f at the step start: always reset ARKStep
+    if (impl_->options.reinit_on_input_change || impl_->options.method == Method::esdirk) impl_->need_reinit = true;
   }
 }
 
@@ -319,6 +393,7 @@ void Simulator::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot
   }
   impl_->failed = false;
   impl_->need_reinit = true;
+  impl_->fresh_step_size = true;
 }
 
 double Simulator::time() const { return impl_->t; }
@@ -340,11 +415,12 @@ TipPose Simulator::tip_pose() const {
 }
 
 SolverStats Simulator::stats() const {
-  const SolverStats c = impl_->cvode_counters();
+  const SolverStats c = impl_->counters();
   SolverStats s = impl_->totals;
   s.steps += c.steps;
   s.rhs_evals += c.rhs_evals;
   s.jac_evals += c.jac_evals;
+  s.lin_setups += c.lin_setups;
   return s;
 }
 

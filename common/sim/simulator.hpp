@@ -1,6 +1,7 @@
 #pragma once
-// Simulator: the PCS rod integrated in time by SUNDIALS CVODE (BDF, Newton, direct linear solver: the n x n
-// Schur complement of the Newton matrix for the second-order model (sim/block_linear_solver.hpp), dense LU otherwise).
+// Simulator: the PCS rod integrated in time by SUNDIALS: ARKODE's ARKStep with an L-stable ESDIRK method (the
+// default), or CVODE's BDF. Both use Newton with a direct linear solver: the n x n Schur complement of the Newton
+// matrix for the second-order model (sim/block_linear_solver.hpp), dense LU otherwise.
 //
 //   second_order:  M(q) q_ddot + (C(q, q_dot) + D) q_dot + K q = tau(q) + F(q, q_dot)     (seed paper eq. 13)
 //                  state y = [q; q_dot] (2 n_q)
@@ -8,8 +9,12 @@
 //                  state y = q (n_q); q_dot solved at every right-hand side (sim/first_order.hpp)
 //
 // Call order: construct -> [set_tensions] -> advance ... ; reset() at any time. Tensions are held constant
-// between set_tensions calls (zero-order hold). CVODE is re-initialized only where the input actually
-// changes (a discontinuity of the right-hand side) or the state is set; otherwise it continues its history.
+// between set_tensions calls (zero-order hold); every advance() ends exactly on its target time (a stop time),
+// so an input change always falls on a step boundary.
+//   ESDIRK: one-step, so nothing but the right-hand side at the start of the next step depends on the old input:
+//           at an input change ARKStep is reset there (its step size, error history and Newton matrix are kept).
+//   BDF:    its history spans the discontinuity: CVODE is re-initialized (order 1, a new step size) where the
+//           input actually changes or the state is set (unless reinit_on_input_change is false).
 // A failure (CVODE error, NaN, blow-up) is returned by advance() as a StepResult and logged; the
 // simulator then refuses to advance until reset() or set_state(). Nothing throws out of advance().
 
@@ -26,8 +31,15 @@ namespace softloop::sim {
 enum class Dynamics { second_order, first_order };
 std::string to_string(Dynamics dynamics);  // "second_order" | "first_order"
 
+enum class Method { esdirk, bdf };
+std::string to_string(Method method);  // "esdirk" | "bdf"
+
 struct SolverOptions {
   Dynamics dynamics = Dynamics::second_order;
+  // esdirk: ARKODE ARKStep, ESDIRK of order esdirk_order (3: ESDIRK324L2SA, 4: ESDIRK436L2SA, 5: ESDIRK547L2SA2,
+  // all L-stable and stiffly accurate); bdf: CVODE (variable order 1-5).
+  Method method = Method::esdirk;
+  int esdirk_order = 4;
   // Defaults: the authors' RelTol 1e-4, and a looser absolute tolerance on the strain rates, which the
   // fast axial/shear transients after every input change would otherwise resolve to 1e-6. Under 100 Hz
   // babbling the tip then stays within 7 um (1 section) / 12 um (4 sections) of a rel_tol 1e-9 / 1e-8
@@ -59,9 +71,10 @@ struct StepResult {
 };
 
 struct SolverStats {
-  long steps = 0;      // CVODE internal steps
+  long steps = 0;      // internal steps (CVODE or ARKStep)
   long rhs_evals = 0;  // right-hand side evaluations, those for difference-quotient Jacobians included
   long jac_evals = 0;  // Jacobian evaluations
+  long lin_setups = 0; // factorizations of the Newton matrix
 };
 
 class Simulator {

@@ -8,6 +8,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -19,17 +20,19 @@ namespace {
 struct Problem {
   const rod::RodModel& model;
   rod::RodData data;
-  Eigen::VectorXd tension;   // scaled by the load factor
-  double load = 1.0;
+  Eigen::VectorXd tension;    // the full tensions [N]
+  double load = 1.0;          // lambda: the factor on the tensions
+  double dead_load = 1.0;     // the factor on gravity and the tip wrench (lambda from straight, 1 from rest)
   Eigen::VectorXd q;
+  bool scale_dead_load = false;  // continuation: dead_load follows lambda
 };
 
-// r = K q - load (tau + F_gravity + F_tip)
+// r = K q - lambda tau(q; T) - mu (F_gravity + F_tip)   (tau is linear in T: lambda tau(T) = tau(lambda T))
 void residual(Problem& p, Eigen::VectorXd& r) {
   rod::static_forces(p.model, p.q, p.data);
   rod::tendon_forces(p.model, p.q, p.tension, p.data.tau);
   r.noalias() = p.model.K * p.q;
-  r -= p.load * (p.data.tau + p.data.F_gravity + p.data.F_tip);
+  r -= p.load * p.data.tau + p.dead_load * (p.data.F_gravity + p.data.F_tip);
 }
 
 int kinsol_residual(N_Vector u, N_Vector f, void* user) {
@@ -84,48 +87,129 @@ int kinsol_solve(Problem& p, SUNContext ctx, double fnormtol, long& iters, std::
 }  // namespace
 
 Eigen::VectorXd statics_residual(const rod::RodModel& model, const Eigen::VectorXd& tension, const Eigen::VectorXd& q) {
-  Problem p{model, rod::RodData(model), tension, 1.0, q};
+  Problem p{model, rod::RodData(model), tension, 1.0, 1.0, q};
   Eigen::VectorXd r(model.n_q());
   residual(p, r);
   return r;
 }
 
+namespace {
+
+// Natural-parameter continuation in lambda from the equilibrium `p.q` at lambda = 0 to lambda = 1, with a secant
+// predictor and an adaptive step: doubled after an easy corrector (<= 4 Newton iterations), quartered after a
+// failure, given up below kMinStep. On return p.q is the last equilibrium reached and `reached` its lambda.
+constexpr double kMinStep = 1e-7;
+constexpr int kMaxContinuationSteps = 2000;
+
+bool continuation(Problem& p, SUNContext ctx, double fnormtol, StaticsResult& result, double& reached) {
+  double lambda = 0.0, step = 1.0, lambda_prev = 0.0;
+  Eigen::VectorXd q = p.q, q_prev = p.q;
+  bool have_prev = false;
+  reached = 0.0;
+  for (int k = 0; k < kMaxContinuationSteps && lambda < 1.0; ++k) {
+    const double target = std::min(1.0, lambda + step);
+    // secant predictor along the path: q(target) ~ q + (target - lambda) dq/dlambda
+    p.q = have_prev ? Eigen::VectorXd(q + (target - lambda) / (lambda - lambda_prev) * (q - q_prev)) : q;
+    p.load = target;
+    if (p.scale_dead_load) p.dead_load = target;
+    const long before = result.iterations;
+    std::string message;
+    const int flag = kinsol_solve(p, ctx, fnormtol, result.iterations, message);
+    ++result.continuation_steps;
+    if (flag >= 0 && p.q.allFinite()) {
+      q_prev = q;
+      lambda_prev = lambda;
+      q = p.q;
+      lambda = target;
+      have_prev = true;
+      if (result.iterations - before <= 4) step = std::min(1.0, 2.0 * step);
+    } else {
+      result.message = message;
+      step *= 0.25;
+      if (step < kMinStep) break;
+    }
+  }
+  p.q = q;
+  p.load = lambda;
+  if (p.scale_dead_load) p.dead_load = lambda;
+  reached = lambda;
+  return lambda >= 1.0;
+}
+
+}  // namespace
+
 StaticsResult solve_statics(const rod::RodModel& model, const Eigen::VectorXd& tension, const Eigen::VectorXd& q_guess) {
   const int n = model.n_q();
   StaticsResult result;
-  Problem p{model, rod::RodData(model), tension, 1.0,
-            q_guess.size() == n ? q_guess : Eigen::VectorXd(Eigen::VectorXd::Zero(n))};
+  Problem p{model, rod::RodData(model), tension, 1.0, 1.0, Eigen::VectorXd::Zero(n)};
   // Force scale for the tolerance: the load at the straight arm and the stiffness.
   Eigen::VectorXd r(n);
-  const Eigen::VectorXd q0 = p.q;
-  p.q.setZero();
   residual(p, r);
   const double scale = std::max(r.lpNorm<Eigen::Infinity>(), 1e-6 * model.K.diagonal().maxCoeff());
-  p.q = q0;
   const double fnormtol = 1e-13 * scale;
+  auto accept = [&](StaticsResult& res) {
+    p.scale_dead_load = false;
+    p.load = 1.0;
+    p.dead_load = 1.0;
+    residual(p, r);
+    res.q = p.q;
+    res.residual = r.lpNorm<Eigen::Infinity>();
+    res.load_reached = 1.0;
+    return std::isfinite(res.residual) && res.residual <= 1e-8 * scale;
+  };
 
   sundials::Context ctx;
-  const int steps_tried[] = {1, 4, 16};
-  for (int steps : steps_tried) {
-    p.q = q0;
-    bool ok = true;
-    for (int s = 1; s <= steps && ok; ++s) {
-      p.load = static_cast<double>(s) / steps;
-      const int flag = kinsol_solve(p, ctx, fnormtol, result.iterations, result.message);
-      ok = flag >= 0;
-    }
-    p.load = 1.0;
-    residual(p, r);
-    result.q = p.q;
-    result.residual = r.lpNorm<Eigen::Infinity>();
-    if (ok && std::isfinite(result.residual) && result.residual <= 1e-8 * scale) {
+  std::string message;
+  // 1. Newton from the guess at the full load (the guess is usually a nearby equilibrium).
+  if (q_guess.size() == n) {
+    p.q = q_guess;
+    if (kinsol_solve(p, ctx, fnormtol, result.iterations, message) >= 0 && accept(result)) {
       result.ok = true;
-      result.message.clear();
       return result;
     }
   }
-  if (result.message.empty())
-    result.message = "no equilibrium found: residual " + std::to_string(result.residual) + " after load stepping";
+  // 2. From rest: the equilibrium under gravity and the tip wrench alone (itself by continuation from straight),
+  //    then continuation in the tensions.
+  // 3. If that fails (or there are no tensions): from straight, continuation in all loads together.
+  double reached = 0.0;
+  const bool tensions = tension.size() == model.n_tendons() && tension.cwiseAbs().maxCoeff() > 0.0;
+  if (tensions) {
+    p.q.setZero();
+    p.tension.setZero();
+    p.scale_dead_load = true;
+    double rest_reached = 0.0;
+    if (continuation(p, ctx, fnormtol, result, rest_reached)) {
+      p.tension = tension;
+      p.scale_dead_load = false;
+      p.dead_load = 1.0;
+      if (continuation(p, ctx, fnormtol, result, reached) && accept(result)) {
+        result.ok = true;
+        result.message.clear();
+        return result;
+      }
+    }
+    p.tension = tension;
+  }
+  const double from_rest = reached;
+  p.q.setZero();
+  p.scale_dead_load = true;
+  if (continuation(p, ctx, fnormtol, result, reached) && accept(result)) {
+    result.ok = true;
+    result.message.clear();
+    return result;
+  }
+  p.scale_dead_load = false;
+  p.load = 1.0;
+  p.dead_load = 1.0;
+  residual(p, r);
+  result.q = p.q;
+  result.residual = r.lpNorm<Eigen::Infinity>();
+  result.load_reached = reached;
+  std::string why = "no equilibrium found: load continuation from straight stopped at " + std::to_string(reached) +
+                    " of the full load";
+  if (tensions) why += " (from rest: " + std::to_string(from_rest) + " of the tensions)";
+  if (!result.message.empty()) why += "; last Newton failure: " + result.message;
+  result.message = why;
   return result;
 }
 

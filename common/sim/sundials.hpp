@@ -1,9 +1,10 @@
 #pragma once
-// Owning handles for the SUNDIALS objects the simulator and statics use, and the one return-code check.
+// Owning handles for the SUNDIALS objects the simulator (CVODE, ARKODE ARKStep) and statics (KINSOL) use, and the one return-code check.
 //
 // Declare a Context before every object created in it: members are destroyed in reverse order, so the
 // solver memory, linear solver, matrix and vectors are freed before their context.
 
+#include <arkode/arkode_arkstep.h>
 #include <cvode/cvode.h>
 #include <kinsol/kinsol.h>
 #include <nvector/nvector_serial.h>
@@ -62,6 +63,9 @@ struct LinearSolverDeleter {
 struct CVodeDeleter {
   void operator()(void* mem) const { CVodeFree(&mem); }
 };
+struct ARKStepDeleter {
+  void operator()(void* mem) const { ARKStepFree(&mem); }
+};
 struct KinsolDeleter {
   void operator()(void* mem) const { KINFree(&mem); }
 };
@@ -70,6 +74,7 @@ using Vector = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
 using Matrix = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
 using LinearSolver = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
 using CVodeMem = std::unique_ptr<void, CVodeDeleter>;
+using ARKStepMem = std::unique_ptr<void, ARKStepDeleter>;
 using KinsolMem = std::unique_ptr<void, KinsolDeleter>;
 
 // A serial vector of `size` entries; throws if it cannot be created.

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   dds::ServiceOptions service;
   cosim::MasterOptions m;
-  std::string model_path, out_path, participants;
+  std::string model_path, out_path, participants, initial = "rest";
   sim::SolverOptions solver;
   double step_s = 0.01, duration_s = 0.0, real_time = 0.0;
   std::optional<double> rel_tol, abs_tol;
@@ -34,8 +34,12 @@ int main(int argc, char** argv) {
       ->transform(CLI::CheckedTransformer(std::map<std::string, sim::Dynamics>{
           {"second", sim::Dynamics::second_order}, {"first", sim::Dynamics::first_order}}))
       ->default_str("second");
-  cli.add_option("--rel-tol", rel_tol, "CVODE relative tolerance (default: the simulator's)");
-  cli.add_option("--abs-tol", abs_tol, "CVODE absolute tolerance (default: the simulator's)");
+  cli.add_option("--rel-tol", rel_tol, "integrator relative tolerance (default: the simulator's)");
+  cli.add_option("--abs-tol", abs_tol, "integrator absolute tolerance (default: the simulator's)");
+  cli.add_option("--initial", initial,
+                 "initial state, also after a reset: rest (unloaded equilibrium), straight (xi = xi*, at rest), or a "
+                 "CSV from an earlier run (its last row's q0.. and, if present, qd0.. columns)")
+      ->capture_default_str();
   cli.add_option("--participants", participants,
                  "comma-separated lockstep participants to wait for, e.g. sensing,controller");
   cli.add_option("--step", step_s, "[s] macro step h (commands take effect at its boundaries)")
@@ -66,6 +70,7 @@ int main(int argc, char** argv) {
     if (rel_tol) solver.rel_tol = *rel_tol;
     if (abs_tol) solver.abs_tol = *abs_tol;
     physics::SimulatorPlant plant(model, solver);
+    plant.set_initial(sim::initial_state(initial, *model, plant.simulator().equilibrium()));
 
     m.robot_id = service.robot_id;
     std::stringstream names(participants);

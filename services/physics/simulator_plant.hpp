@@ -2,9 +2,11 @@
 // sim::Simulator seen as a cosim::Plant (cosim/plant.hpp), nothing more.
 
 #include <memory>
+#include <optional>
 
 #include "cosim/plant.hpp"
 #include "rod/model.hpp"
+#include "sim/initial_state.hpp"
 #include "sim/simulator.hpp"
 
 namespace softloop::physics {
@@ -52,8 +54,16 @@ class SimulatorPlant final : public cosim::Plant {
     s.tension.assign(T.data(), T.data() + T.size());
   }
 
+  // The state the run starts from and reset() returns to (--initial); default: the unloaded equilibrium.
+  void set_initial(const sim::InitialState& initial) {
+    initial_ = initial;
+    sim_.reset();
+    sim_.set_state(initial_->q, initial_->q_dot);
+  }
+
   void reset(cosim::SimTime t) override {
     sim_.reset();
+    if (initial_) sim_.set_state(initial_->q, initial_->q_dot);
     base_ = t;
   }
 
@@ -64,6 +74,7 @@ class SimulatorPlant final : public cosim::Plant {
   sim::Simulator sim_;
   Eigen::VectorXd tension_;  // [N] scratch for set_tensions
   cosim::SimTime base_ = 0;  // [ns] simulation time of the simulator's t = 0
+  std::optional<sim::InitialState> initial_;  // none: the simulator's rest state
 };
 
 }  // namespace softloop::physics

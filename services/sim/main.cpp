@@ -1,7 +1,7 @@
 // softloop-sim: offline PCS simulation of a rod model (library: common/sim/offline.hpp).
 //   softloop-sim --model M.pbtxt [--inputs tensions.csv] [--step "T0,T1,T2@t0"] [--duration S] [--dt-out S]
-//                [--dynamics second|first] [--statics --tensions T0,T1,...] [--rel-tol R] [--abs-tol A]
-//                [--rate-abs-tol A] --out traj.csv
+//                [--dynamics second|first] [--method esdirk|bdf] [--initial rest|straight|FILE] [--rates]
+//                [--statics --tensions T0,T1,...] [--rel-tol R] [--abs-tol A] [--rate-abs-tol A] --out traj.csv
 // The last line on stdout is a one-line JSON summary; errors go to stderr with a non-zero exit.
 #include "app/logging.hpp"
 #include "app/shutdown.hpp"
@@ -27,9 +27,16 @@ int main(int argc, char** argv) {
   cli.add_option("--dynamics", o.dynamics, "second (M q'' + ...) or first (M, C dropped)")
       ->transform(CLI::CheckedTransformer(std::map<std::string, sim::Dynamics>{
           {"second", sim::Dynamics::second_order}, {"first", sim::Dynamics::first_order}}));
-  cli.add_option("--rel-tol", o.rel_tol, "CVODE relative tolerance (default 1e-4)");
-  cli.add_option("--abs-tol", o.abs_tol, "CVODE absolute tolerance of the strains (default 1e-6)");
-  cli.add_option("--rate-abs-tol", o.rate_abs_tol, "CVODE absolute tolerance of the strain rates (default 1e4 x --abs-tol)");
+  cli.add_option("--method", o.method, "integrator: esdirk (ARKODE, the default) or bdf (CVODE)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, sim::Method>{
+          {"esdirk", sim::Method::esdirk}, {"bdf", sim::Method::bdf}}));
+  cli.add_option("--initial", o.initial,
+                 "initial state: rest (unloaded equilibrium, default), straight (xi = xi*, at rest), or a CSV "
+                 "from an earlier run (its last row's q0.. and, if present, qd0.. columns)");
+  cli.add_flag("--rates", o.rates, "also write the strain rates qd0.. [1/s] (a file --initial can restart from)");
+  cli.add_option("--rel-tol", o.rel_tol, "relative tolerance (default 1e-4)");
+  cli.add_option("--abs-tol", o.abs_tol, "absolute tolerance of the strains (default 1e-6)");
+  cli.add_option("--rate-abs-tol", o.rate_abs_tol, "absolute tolerance of the strain rates (default 1e4 x --abs-tol)");
   cli.add_flag("--statics", o.statics, "solve the static equilibrium for --tensions and write one row");
   auto* t_opt = cli.add_option("--tensions", tensions, "tensions for --statics \"T0,T1,...\" [N]");
   app::add_log_level_option(cli, level);

@@ -1,22 +1,34 @@
-// Real-time factor (simulated seconds per wall second, one core) of the Simulator under random tendon
-// babbling sampled at 100 Hz, water on: the single-section arm (6 DoF) and the tapered 4-section arm (24 DoF),
-// second- and first-order models. Also the cost of one right-hand side, to show what bounds the factor.
+// The work the Simulator does per simulated second under random tendon babbling sampled at 100 Hz, water on:
+// the single-section arm (6 DoF) and the tapered 4-section arm (24 DoF), second- and first-order models, the
+// default integration (ARKODE ESDIRK) against today's CVODE BDF; and the cost of one right-hand side.
 //
-//   build/bin/physics_bench                      # all
+//   build/bin/physics_bench                                   # all
 //   build/bin/physics_bench --benchmark_filter=Babbling
 //
-// Counters: rtf = real-time factor; steps, rhs, jac = CVODE steps, right-hand sides (with those of
-// difference-quotient Jacobians) and Jacobians per simulated second.
+// Babbling counters, all per simulated second except the last three:
+//   steps, rhs, jac, lu    integrator steps, right-hand sides (those of difference-quotient Jacobians included),
+//                          Jacobians, factorizations of the Newton matrix
+//   rhs_us                 the cost of one right-hand side of this model [us], timed in the same process
+//   work                   CPU time per simulated second / rhs_us: the total work in right-hand-side equivalents
+//   tip_err_um             max over the 300 samples of |tip - tip of the tight solution| [um]; the tight
+//                          solution: CVODE BDF, rel 1e-9, abs 1e-11 (rates 1e-11), the same inputs
+//   rtf                    real-time factor (simulated seconds per CPU second)
 #include "rod/config.hpp"
 #include "rod/data.hpp"
 #include "rod/dynamics.hpp"
 #include "rod/tendon.hpp"
+#include "sim/first_order.hpp"
 #include "sim/simulator.hpp"
 
+#include <Eigen/Cholesky>
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
+#include <ctime>
+#include <map>
 #include <random>
+#include <vector>
 
 namespace {
 
@@ -55,51 +67,141 @@ class Babbling {
   Eigen::VectorXd a_, b_;
 };
 
+constexpr double kDt = 0.01;    // 100 Hz
+constexpr int kSamples = 300;   // 3 s per run
+
+// The tip positions after each sample of one babbling run (seed 42).
+std::vector<Eigen::Vector3d> run(sim::Simulator& sim) {
+  Babbling babble(sim.model(), 42);
+  std::vector<Eigen::Vector3d> tip;
+  tip.reserve(kSamples);
+  sim.reset();
+  for (int k = 0; k < kSamples; ++k) {
+    sim.set_tensions(babble.at(k));
+    const sim::StepResult r = sim.advance(kDt);
+    if (!r.ok()) return {};
+    tip.push_back(sim.tip_pose().position);
+  }
+  return tip;
+}
+
+// The tight solution, once per arm and model.
+const std::vector<Eigen::Vector3d>& tight_solution(const std::string& name, sim::Dynamics dyn) {
+  static std::map<std::pair<std::string, sim::Dynamics>, std::vector<Eigen::Vector3d>> cache;
+  auto it = cache.find({name, dyn});
+  if (it != cache.end()) return it->second;
+  sim::Simulator sim(model(name), {.dynamics = dyn, .method = sim::Method::bdf, .rel_tol = 1e-9, .abs_tol = 1e-11,
+                                   .rate_abs_tol = 1e-11, .max_steps = 10000000});
+  return cache[{name, dyn}] = run(sim);
+}
+
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+// One right-hand side as the Simulator evaluates it, at a babbling-like state [us] (median of 5 batches).
+double rhs_cost_us(const rod::RodModel& m, sim::Dynamics dyn) {
+  rod::RodData data(m);
+  const int n = m.n_q();
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 0.3), q_dot = Eigen::VectorXd::Constant(n, 0.7);
+  Eigen::VectorXd T = Eigen::VectorXd::Constant(m.n_tendons(), 1.0), force(n), q_ddot(n), f(n);
+  Eigen::LLT<Eigen::MatrixXd> llt(n);
+  sim::FirstOrderSolver first(m);
+  Eigen::VectorXd warm = q_dot;
+  auto once = [&] {
+    if (dyn == sim::Dynamics::second_order) {
+      rod::dynamics(m, q, q_dot, data);
+      rod::tendon_forces(m, q, T, data.tau);
+      force = data.tau + data.F_gravity + data.F_drag + data.F_tip - data.coriolis;
+      force.noalias() -= m.D * q_dot;
+      force.noalias() -= m.K * q;
+      llt.compute(data.M);
+      q_ddot = llt.solve(force);
+      benchmark::DoNotOptimize(q_ddot.data());
+    } else {
+      rod::static_forces(m, q, data);
+      rod::tendon_forces(m, q, T, data.tau);
+      f = data.tau + data.F_gravity + data.F_tip;
+      f.noalias() -= m.K * q;
+      q_dot = warm;  // the warm start a right-hand side inside a step gets: the rate a little away
+      first.solve(data, f, q_dot);
+      benchmark::DoNotOptimize(q_dot.data());
+    }
+  };
+  if (dyn == sim::Dynamics::first_order) {  // a realistic warm start: the solution at a nearby state
+    rod::static_forces(m, q, data);
+    rod::tendon_forces(m, q, T, data.tau);
+    f = data.tau + data.F_gravity + data.F_tip;
+    f.noalias() -= m.K * q;
+    warm.setZero();
+    first.solve(data, f, warm);
+    q = q.array() + 1e-3;
+  }
+  std::vector<double> batch;
+  constexpr int kEvals = 2000;
+  for (int b = 0; b < 5; ++b) {
+    const double c0 = cpu_seconds();
+    for (int i = 0; i < kEvals; ++i) once();
+    batch.push_back((cpu_seconds() - c0) / kEvals * 1e6);
+  }
+  std::sort(batch.begin(), batch.end());
+  return batch[2];
+}
+
+// Args: (method: 0 ESDIRK (the default), 1 CVODE BDF; variant). Variant 0: the defaults of that method;
+// BDF variant 1: without re-initialization at input changes; ESDIRK variants 3, 5: the ESDIRK of that order.
 void babbling(benchmark::State& state, const std::string& name, sim::Dynamics dyn) {
   const auto m = model(name);
   sim::SolverOptions options;
   options.dynamics = dyn;
-  if (state.range(0) == 1) options.reinit_on_input_change = false;
-  if (state.range(0) == 2) options.analytic_jacobian = false;
-  options.rel_tol = std::pow(10.0, -static_cast<double>(state.range(1)));
-  options.abs_tol = 1e-2 * options.rel_tol;
+  options.method = state.range(0) == 1 ? sim::Method::bdf : sim::Method::esdirk;
+  if (options.method == sim::Method::bdf) {
+    options.rel_tol = 1e-4;  // today's CVODE defaults
+    options.abs_tol = 1e-6;
+    options.rate_abs_tol = 1e-2;
+    if (state.range(1) == 1) options.reinit_on_input_change = false;
+  } else if (state.range(1) != 0) {
+    options.esdirk_order = static_cast<int>(state.range(1));
+  }
+  const std::vector<Eigen::Vector3d>& tight = tight_solution(name, dyn);
   sim::Simulator sim(m, options);
-  Babbling babble(*m, 42);
-  constexpr double dt = 0.01;  // 100 Hz
-  constexpr int samples = 300; // 3 s per iteration
-  double simulated = 0.0;
+  std::vector<Eigen::Vector3d> tip;
+  double simulated = 0.0, cpu = 0.0;
+  sim::SolverStats before = sim.stats();
   for (auto _ : state) {
-    sim.reset();
-    for (int k = 0; k < samples; ++k) {
-      sim.set_tensions(babble.at(k));
-      const sim::StepResult r = sim.advance(dt);
-      if (!r.ok()) {
-        state.SkipWithError(r.message.c_str());
-        return;
-      }
+    const double c0 = cpu_seconds();
+    tip = run(sim);
+    cpu += cpu_seconds() - c0;
+    if (tip.size() != static_cast<std::size_t>(kSamples)) {
+      state.SkipWithError("simulation failed");
+      return;
     }
-    simulated += samples * dt;
+    simulated += kSamples * kDt;
   }
   const sim::SolverStats s = sim.stats();
-  state.counters["rtf"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
-  state.counters["steps"] = static_cast<double>(s.steps) / simulated;
-  state.counters["rhs"] = static_cast<double>(s.rhs_evals) / simulated;
-  state.counters["jac"] = static_cast<double>(s.jac_evals) / simulated;
+  double err = 0.0;
+  for (int k = 0; k < kSamples && k < static_cast<int>(tight.size()); ++k)
+    err = std::max(err, (tip[static_cast<std::size_t>(k)] - tight[static_cast<std::size_t>(k)]).norm());
+  const double rhs_us = rhs_cost_us(*m, dyn);
+  state.counters["rtf"] = simulated / cpu;
+  state.counters["steps"] = static_cast<double>(s.steps - before.steps) / simulated;
+  state.counters["rhs"] = static_cast<double>(s.rhs_evals - before.rhs_evals) / simulated;
+  state.counters["jac"] = static_cast<double>(s.jac_evals - before.jac_evals) / simulated;
+  state.counters["lu"] = static_cast<double>(s.lin_setups - before.lin_setups) / simulated;
+  state.counters["rhs_us"] = rhs_us;
+  state.counters["work"] = cpu / simulated * 1e6 / rhs_us;
+  state.counters["tip_err_um"] = err * 1e6;
 }
 
 void BM_Babbling_1section_second(benchmark::State& s) { babbling(s, "octopus-1section.pbtxt", sim::Dynamics::second_order); }
 void BM_Babbling_1section_first(benchmark::State& s) { babbling(s, "octopus-1section.pbtxt", sim::Dynamics::first_order); }
 void BM_Babbling_4section_second(benchmark::State& s) { babbling(s, "octopus-4section-tapered.pbtxt", sim::Dynamics::second_order); }
 void BM_Babbling_4section_first(benchmark::State& s) { babbling(s, "octopus-4section-tapered.pbtxt", sim::Dynamics::first_order); }
-// Args: (variant, -log10 of rel_tol; abs_tol = rel_tol / 100, rate_abs_tol by the default rule 1e4 abs_tol). Variant 0: the defaults (CVODE re-initialized
-// at every input change, analytic Newton matrix); 1: no re-initialization; 2: difference-quotient Jacobian.
-#define SOFTLOOP_BABBLING_ARGS ->Args({0, 4})->Args({0, 6})->Args({1, 4})->Args({2, 4})->Unit(benchmark::kMillisecond)
+#define SOFTLOOP_BABBLING_ARGS ->Args({0, 0})->Args({1, 0})->Args({0, 3})->Args({0, 5})->Unit(benchmark::kMillisecond)->Iterations(3)
 BENCHMARK(BM_Babbling_1section_second) SOFTLOOP_BABBLING_ARGS;
 BENCHMARK(BM_Babbling_1section_first) SOFTLOOP_BABBLING_ARGS;
 BENCHMARK(BM_Babbling_4section_second) SOFTLOOP_BABBLING_ARGS;
 BENCHMARK(BM_Babbling_4section_first) SOFTLOOP_BABBLING_ARGS;
 
-// One second-order right-hand side: kinematics, M, C q_dot, forces, tendons (the LLT solve excluded).
+// One second-order right-hand side's terms: kinematics, M, C q_dot, forces, tendons (the LLT solve excluded).
 void rhs_terms(benchmark::State& state, const std::string& name) {
   const auto m = model(name);
   rod::RodData data(*m);

@@ -4,3 +4,5 @@ softloop_add_test(sim_energy_test SOURCES energy_test.cpp DEPS softloop::sim LAB
 softloop_add_test(sim_frequency_test SOURCES frequency_test.cpp DEPS softloop::sim LABELS unit)
 softloop_add_test(sim_first_second_test SOURCES first_second_test.cpp DEPS softloop::sim LABELS unit)
 softloop_add_test(sim_offline_test SOURCES offline_test.cpp DEPS softloop::sim LABELS unit)
+softloop_add_test(sim_integration_test SOURCES integration_test.cpp DEPS softloop::sim LABELS unit)
+softloop_add_test(sim_statics_continuation_test SOURCES statics_continuation_test.cpp DEPS softloop::sim LABELS unit)
