@@ -6,6 +6,7 @@
 #include "rod/tendon.hpp"
 #include "sim/block_linear_solver.hpp"
 #include "sim/first_order.hpp"
+#include "sim/rosenbrock_w.hpp"
 #include "sim/statics.hpp"
 #include "sim/sundials.hpp"
 
@@ -14,15 +15,15 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 #include <cmath>
-#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
 namespace softloop::sim {
 
-struct Simulator::Impl {
+struct Simulator::Impl final : WProblem {
   std::shared_ptr<const rod::RodModel> model_ptr;
   const rod::RodModel& model;
   SolverOptions options;
@@ -47,6 +48,12 @@ struct Simulator::Impl {
   sundials::LinearSolver LS;
   sundials::CVodeMem cvode;  // Method::bdf
   sundials::ARKStepMem ark;  // Method::esdirk
+  // Method::rosenbrock_w: the integrator, its state and W: second order W = [[0, I], [W21, W22]], first order W.
+  RosenbrockW rw;
+  Eigen::VectorXd rw_y, rw_atol, rw_f_in;
+  Eigen::MatrixXd W21, W22, S_work;
+  Eigen::PartialPivLU<Eigen::MatrixXd> S_lu;
+  double w_c = 0.0;
   std::string last_cvode_error;
   bool fresh_step_size = true;  // the next reinit() lets the integrator choose its first step anew
 
@@ -56,7 +63,8 @@ struct Simulator::Impl {
         q(Eigen::VectorXd::Zero(n)), q_dot(Eigen::VectorXd::Zero(n)),
         tension(Eigen::VectorXd::Zero(model.n_tendons())), force(n), q_ddot(n), f_work(n),
         qw(Eigen::VectorXd::Zero(n)), qdw(Eigen::VectorXd::Zero(n)), drag_work(n), dF_dv(n, n), jac_work(n, n),
-        H_llt(n) {}
+        H_llt(n), rw(n_state), rw_y(n_state), rw_atol(n_state), rw_f_in(n_state), W21(n, n), W22(n, n),
+        S_work(n, n), S_lu(n) {}
   Eigen::LLT<Eigen::MatrixXd> H_llt;
 
   // y' = f(t, y); 0 ok, 1 recoverable (CVODE retries with a smaller step), -1 fatal.
@@ -100,36 +108,80 @@ struct Simulator::Impl {
     q_dot = qdw;
   }
 
-  // The Newton iteration matrix's Jacobian df/dy from the dominant linear terms (see SolverOptions).
-  int jacobian(const double* y_in, SUNMatrix J_out) {
-    Eigen::Map<Eigen::MatrixXd> A(SUNDenseMatrix_Data(J_out), n_state, n_state);  // column-major
-    A.setZero();
+  // The Newton iteration matrix's Jacobian df/dy from the dominant linear terms (see SolverOptions):
+  //   second order: the blocks W21 = d(q_ddot)/dq ~ -M^-1 K and W22 = d(q_ddot)/dq_dot ~ -M^-1 (D - dF_drag/dq_dot)
+  //   first order:  W21 = d(q_dot)/dq ~ -(D - dF_drag/dq_dot)^-1 K
+  bool linear_jacobian(const double* y_in) {
+    qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
     if (options.dynamics == Dynamics::second_order) {
-      qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
       qdw = Eigen::Map<const Eigen::VectorXd>(y_in + n, n);
       rod::dynamics(model, qw, qdw, data);
       rod::drag_force(model, data, qdw, drag_work, &dF_dv);
       M_llt.compute(data.M);
-      if (M_llt.info() != Eigen::Success) return 1;
-      A.topRightCorner(n, n).setIdentity();
-      jac_work = model.K;
-      M_llt.solveInPlace(jac_work);
-      A.bottomLeftCorner(n, n) = -jac_work;
-      jac_work = model.D - dF_dv;
-      M_llt.solveInPlace(jac_work);
-      A.bottomRightCorner(n, n) = -jac_work;
-    } else {
-      qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
-      if (!first_order_rate()) return 1;
-      rod::drag_force(model, data, qdw, drag_work, &dF_dv);
-      jac_work = model.D - dF_dv;
-      H_llt.compute(jac_work);
-      if (H_llt.info() != Eigen::Success) return 1;
-      jac_work = model.K;
-      H_llt.solveInPlace(jac_work);
-      A = -jac_work;
+      if (M_llt.info() != Eigen::Success) return false;
+      W21 = -model.K;
+      M_llt.solveInPlace(W21);
+      W22 = dF_dv - model.D;
+      M_llt.solveInPlace(W22);
+      return W21.allFinite() && W22.allFinite();
     }
-    return A.allFinite() ? 0 : 1;
+    if (!first_order_rate()) return false;
+    rod::drag_force(model, data, qdw, drag_work, &dF_dv);
+    jac_work = model.D - dF_dv;
+    H_llt.compute(jac_work);
+    if (H_llt.info() != Eigen::Success) return false;
+    W21 = -model.K;
+    H_llt.solveInPlace(W21);
+    return W21.allFinite();
+  }
+
+  int jacobian(const double* y_in, SUNMatrix J_out) {
+    Eigen::Map<Eigen::MatrixXd> A(SUNDenseMatrix_Data(J_out), n_state, n_state);  // column-major
+    if (!linear_jacobian(y_in)) return 1;
+    if (options.dynamics == Dynamics::second_order) {
+      A.setZero();
+      A.topRightCorner(n, n).setIdentity();
+      A.bottomLeftCorner(n, n) = W21;
+      A.bottomRightCorner(n, n) = W22;
+    } else {
+      A = W21;
+    }
+    return 0;
+  }
+
+  // WProblem (sim/rosenbrock_w.hpp) over the same right-hand side and W.
+  bool rhs(const Eigen::VectorXd& y_in, Eigen::VectorXd& f) override { return rhs(y_in.data(), f.data()) == 0; }
+  bool set_w(const Eigen::VectorXd& y_in) override { return linear_jacobian(y_in.data()); }
+  // second order: I - c W = [[I, -c I], [-c W21, I - c W22]] by its Schur complement S = I - c W22 - c^2 W21
+  // (x2 = S^-1 (b2 + c W21 b1), x1 = b1 + c x2); first order: I - c W21.
+  bool factor(double c) override {
+    w_c = c;
+    S_work = (options.dynamics == Dynamics::second_order ? Eigen::MatrixXd(-c * W22 - c * c * W21)
+                                                          : Eigen::MatrixXd(-c * W21));
+    S_work.diagonal().array() += 1.0;
+    S_lu.compute(S_work);
+    return S_lu.matrixLU().diagonal().cwiseAbs().minCoeff() > 0.0;
+  }
+  bool solve(Eigen::VectorXd& b) override {
+    if (options.dynamics == Dynamics::second_order) {
+      f_work = b.tail(n);
+      f_work.noalias() += w_c * (W21 * b.head(n));
+      b.tail(n) = S_lu.solve(f_work);
+      b.head(n) += w_c * b.tail(n);
+    } else {
+      f_work = S_lu.solve(b);
+      b = f_work;
+    }
+    return true;
+  }
+  void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) override {
+    if (options.dynamics == Dynamics::second_order) {
+      out.head(n) = v.tail(n);
+      out.tail(n).noalias() = W21 * v.head(n);
+      out.tail(n).noalias() += W22 * v.tail(n);
+    } else {
+      out.noalias() = W21 * v;
+    }
   }
 
   static int jac_callback(realtype, N_Vector y_in, N_Vector, SUNMatrix J_out, void* user, N_Vector, N_Vector, N_Vector) {
@@ -170,8 +222,10 @@ struct Simulator::Impl {
                                      "linear solver creation"));
     if (options.method == Method::bdf)
       setup_cvode();
-    else
+    else if (options.method == Method::esdirk)
       setup_arkstep();
+    else
+      rw_atol = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(absolute_tolerances().get()), n_state);
     need_reinit = false;
   }
 
@@ -208,21 +262,15 @@ struct Simulator::Impl {
     check(ARKStepSetUserData(ark.get(), this), "ARKStepSetUserData");
     check(ARKStepSetTableNum(ark.get(), table, ARKODE_ERK_NONE), "ARKStepSetTableNum");
     const sundials::Vector atol = absolute_tolerances();
-    double tol_scale = 1.0;
-    if (const char* v = std::getenv("SOFTLOOP_ARK_TOLSCALE")) tol_scale = std::atof(v);
-    N_VScale(tol_scale, atol.get(), atol.get());
-    check(ARKStepSVtolerances(ark.get(), options.rel_tol * tol_scale, atol.get()), "ARKStepSVtolerances");
+    check(ARKStepSVtolerances(ark.get(), options.rel_tol, atol.get()), "ARKStepSVtolerances");
     check(ARKStepSetMaxNumSteps(ark.get(), options.max_steps), "ARKStepSetMaxNumSteps");
     check(ARKStepSetErrHandlerFn(ark.get(), error_callback, this), "ARKStepSetErrHandlerFn");
     check(ARKStepSetLinearSolver(ark.get(), LS.get(), A.get()), "ARKStepSetLinearSolver");
     if (options.analytic_jacobian) check(ARKStepSetJacFn(ark.get(), jac_callback), "ARKStepSetJacFn");
-    if (const char* v = std::getenv("SOFTLOOP_ARK_DEDUCE")) check(ARKStepSetDeduceImplicitRhs(ark.get(), std::atoi(v)), "deduce");
-    if (const char* v = std::getenv("SOFTLOOP_ARK_LINEAR")) check(ARKStepSetLinear(ark.get(), std::atoi(v)), "linear");
-    if (const char* v = std::getenv("SOFTLOOP_ARK_PREDICTOR")) check(ARKStepSetPredictorMethod(ark.get(), std::atoi(v)), "pred");
-    if (const char* v = std::getenv("SOFTLOOP_ARK_MSBP")) check(ARKStepSetLSetupFrequency(ark.get(), std::atoi(v)), "msbp");
-    if (const char* v = std::getenv("SOFTLOOP_ARK_MSBJ")) check(ARKStepSetJacEvalFrequency(ark.get(), std::atol(v)), "msbj");
-    if (const char* v = std::getenv("SOFTLOOP_ARK_NLSCOEF")) check(ARKStepSetNonlinConvCoef(ark.get(), std::atof(v)), "nlscoef");
-    if (const char* v = std::getenv("SOFTLOOP_ARK_ADAPT")) check(ARKStepSetAdaptivityMethod(ark.get(), std::atoi(v), 1, 0, nullptr), "adapt");
+    // measured under 100 Hz babbling (README, Physics): the interpolant predictor and a looser Newton test
+    // (0.5 instead of 0.1) take ~20 % fewer right-hand sides at the same tip error
+    check(ARKStepSetPredictorMethod(ark.get(), 1), "ARKStepSetPredictorMethod");
+    check(ARKStepSetNonlinConvCoef(ark.get(), 0.5), "ARKStepSetNonlinConvCoef");
   }
 
   void write_state() {
@@ -241,7 +289,13 @@ struct Simulator::Impl {
     using sundials::check;
     SolverStats s;
     long nfe = 0, nfi = 0, nfeLS = 0, nje = 0, nst = 0, nsetups = 0;
-    if (options.method == Method::bdf) {
+    if (options.method == Method::rosenbrock_w) {
+      const WStats& w = rw.stats();
+      nst = w.steps;
+      nfi = w.rhs_evals;
+      nje = w.w_evals;
+      nsetups = w.factorizations;
+    } else if (options.method == Method::bdf) {
       check(CVodeGetNumSteps(cvode.get(), &nst), "CVodeGetNumSteps");
       check(CVodeGetNumRhsEvals(cvode.get(), &nfi), "CVodeGetNumRhsEvals");
       check(CVodeGetNumLinRhsEvals(cvode.get(), &nfeLS), "CVodeGetNumLinRhsEvals");
@@ -267,7 +321,9 @@ struct Simulator::Impl {
   //           with the current input).
   void reinit() {
     write_state();
-    if (options.method == Method::bdf) {
+    if (options.method == Method::rosenbrock_w) {
+      if (fresh_step_size) rw.restart();
+    } else if (options.method == Method::bdf) {
       const SolverStats c = counters();
       totals.steps += c.steps;
       totals.rhs_evals += c.rhs_evals;
@@ -292,7 +348,17 @@ struct Simulator::Impl {
     last_cvode_error.clear();
     int flag = 0;
     std::string solver_name;
-    if (options.method == Method::bdf) {
+    if (options.method == Method::rosenbrock_w) {
+      rw_y = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(y.get()), n_state);
+      double tw = t;
+      const std::string why = rw.integrate(*this, tw, rw_y, t_target, options.rel_tol, rw_atol, options.max_steps);
+      t_reached = tw;
+      Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(y.get()), n_state) = rw_y;
+      if (!why.empty()) {
+        flag = -1;
+        solver_name = "Rosenbrock-W: " + why;
+      }
+    } else if (options.method == Method::bdf) {
       sundials::check(CVodeSetStopTime(cvode.get(), t_target), "CVodeSetStopTime");
       flag = CVode(cvode.get(), t_target, y.get(), &t_reached, CV_NORMAL);
       if (flag < 0) solver_name = "CVODE " + sundials::take_flag_name(CVodeGetReturnFlagName(flag), "failure");
@@ -326,7 +392,14 @@ std::string to_string(Dynamics dynamics) {
   return dynamics == Dynamics::first_order ? "first_order" : "second_order";
 }
 
-std::string to_string(Method method) { return method == Method::bdf ? "bdf" : "esdirk"; }
+std::string to_string(Method method) {
+  switch (method) {
+    case Method::rosenbrock_w: return "rosenbrock_w";
+    case Method::esdirk: return "esdirk";
+    case Method::bdf: return "bdf";
+  }
+  return "?";
+}
 
 Simulator::Simulator(std::shared_ptr<const rod::RodModel> model, SolverOptions options) {
   if (!model) throw std::invalid_argument("Simulator: null model");
@@ -360,7 +433,7 @@ void Simulator::set_tensions(const Eigen::VectorXd& tension) {
   if (tension != impl_->tension) {
     impl_->tension = tension;
     // a one-step method must at least recompute f at the step start: always reset ARKStep
-    if (impl_->options.reinit_on_input_change || impl_->options.method == Method::esdirk) impl_->need_reinit = true;
+    if (impl_->options.reinit_on_input_change || impl_->options.method != Method::bdf) impl_->need_reinit = true;
   }
 }
 

@@ -1,7 +1,12 @@
 #pragma once
-// Simulator: the PCS rod integrated in time by SUNDIALS: ARKODE's ARKStep with an L-stable ESDIRK method (the
-// default), or CVODE's BDF. Both use Newton with a direct linear solver: the n x n Schur complement of the Newton
-// matrix for the second-order model (sim/block_linear_solver.hpp), dense LU otherwise.
+// Simulator: the PCS rod integrated in time by one of three methods (SolverOptions::method):
+//   bdf           SUNDIALS CVODE, variable-order BDF (the default: validated to the known answers)
+//   esdirk        SUNDIALS ARKODE ARKStep, an L-stable stiffly accurate ESDIRK (one-step: ~8x fewer steps
+//                 under 100 Hz babbling, but ~16 right-hand sides per step for its Newton iterations)
+//   rosenbrock_w  ROS34PW2 (sim/rosenbrock_w.hpp): 4 right-hand sides per step and no Newton iteration, with
+//                 the analytic Newton matrix frozen over each advance()
+// BDF and ESDIRK use Newton with a direct linear solver: the n x n Schur complement of the Newton matrix for the
+// second-order model (sim/block_linear_solver.hpp), dense LU otherwise; the W-method the same Schur complement.
 //
 //   second_order:  M(q) q_ddot + (C(q, q_dot) + D) q_dot + K q = tau(q) + F(q, q_dot)     (seed paper eq. 13)
 //                  state y = [q; q_dot] (2 n_q)
@@ -11,8 +16,9 @@
 // Call order: construct -> [set_tensions] -> advance ... ; reset() at any time. Tensions are held constant
 // between set_tensions calls (zero-order hold); every advance() ends exactly on its target time (a stop time),
 // so an input change always falls on a step boundary.
-//   ESDIRK: one-step, so nothing but the right-hand side at the start of the next step depends on the old input:
-//           at an input change ARKStep is reset there (its step size, error history and Newton matrix are kept).
+//   ESDIRK, W: one-step, so nothing but the right-hand side at the start of the next step depends on the old
+//           input: at an input change ARKStep is reset there (its step size kept); the W-method carries its
+//           step size and evaluates W anew at the start of every advance().
 //   BDF:    its history spans the discontinuity: CVODE is re-initialized (order 1, a new step size) where the
 //           input actually changes or the state is set (unless reinit_on_input_change is false).
 // A failure (CVODE error, NaN, blow-up) is returned by advance() as a StepResult and logged; the
@@ -31,24 +37,24 @@ namespace softloop::sim {
 enum class Dynamics { second_order, first_order };
 std::string to_string(Dynamics dynamics);  // "second_order" | "first_order"
 
-enum class Method { esdirk, bdf };
-std::string to_string(Method method);  // "esdirk" | "bdf"
+enum class Method { rosenbrock_w, esdirk, bdf };
+std::string to_string(Method method);  // "rosenbrock_w" | "esdirk" | "bdf"
 
 struct SolverOptions {
   Dynamics dynamics = Dynamics::second_order;
-  // esdirk: ARKODE ARKStep, ESDIRK of order esdirk_order (3: ESDIRK324L2SA, 4: ESDIRK436L2SA, 5: ESDIRK547L2SA2,
-  // all L-stable and stiffly accurate); bdf: CVODE (variable order 1-5).
-  Method method = Method::esdirk;
+  // bdf: CVODE (variable order 1-5); esdirk: ARKODE ARKStep, ESDIRK of order esdirk_order (3: ESDIRK324L2SA,
+  // 4: ESDIRK436L2SA, 5: ESDIRK547L2SA2, all L-stable and stiffly accurate); rosenbrock_w: ROS34PW2.
+  Method method = Method::bdf;
   int esdirk_order = 4;
   // Defaults: the authors' RelTol 1e-4, and a looser absolute tolerance on the strain rates, which the
   // fast axial/shear transients after every input change would otherwise resolve to 1e-6. Under 100 Hz
   // babbling the tip then stays within 7 um (1 section) / 12 um (4 sections) of a rel_tol 1e-9 / 1e-8
   // solution, below the quadrature error, at 1.8x / 2.7x fewer steps than with rate_abs_tol = abs_tol.
-  double rel_tol = 1e-4;       // CVODE relative tolerance
-  double abs_tol = 1e-6;       // CVODE absolute tolerance of q [1/m, -]
+  double rel_tol = 1e-4;       // relative tolerance
+  double abs_tol = 1e-6;       // absolute tolerance of q [1/m, -]
   double rate_abs_tol = -1.0;  // absolute tolerance of q_dot (second order) [1/(m s), 1/s]; < 0: 1e4 abs_tol
-  long max_steps = 200000; // CVODE steps allowed within one advance()
-  // Re-initialize CVODE when the tensions change (true), or let its error control absorb the jump (false).
+  long max_steps = 200000; // steps (W: step attempts) allowed within one advance()
+  // BDF: re-initialize CVODE when the tensions change (true), or let its error control absorb the jump (false).
   bool reinit_on_input_change = true;
   // Newton iteration matrix from the dominant linear terms (true), or CVODE's difference quotients (false):
   //   second order: d(q_ddot)/dq ~ -M^-1 K, d(q_ddot)/dq_dot ~ -M^-1 (D - dF_drag/dq_dot)

@@ -1,6 +1,7 @@
 // The work the Simulator does per simulated second under random tendon babbling sampled at 100 Hz, water on:
-// the single-section arm (6 DoF) and the tapered 4-section arm (24 DoF), second- and first-order models, the
-// default integration (ARKODE ESDIRK) against today's CVODE BDF; and the cost of one right-hand side.
+// the single-section arm (6 DoF) and the tapered 4-section arm (24 DoF), second- and first-order models, each
+// integration method (CVODE BDF, the default; ARKODE ESDIRK; the ROS34PW2 W-method); and the cost of one
+// right-hand side.
 //
 //   build/bin/physics_bench                                   # all
 //   build/bin/physics_bench --benchmark_filter=Babbling
@@ -146,20 +147,23 @@ double rhs_cost_us(const rod::RodModel& m, sim::Dynamics dyn) {
   return batch[2];
 }
 
-// Args: (method: 0 ESDIRK (the default), 1 CVODE BDF; variant). Variant 0: the defaults of that method;
-// BDF variant 1: without re-initialization at input changes; ESDIRK variants 3, 5: the ESDIRK of that order.
+// Args: (method: 0 ROS34PW2 W-method, 1 CVODE BDF, 2 ARKODE ESDIRK; variant). Variant 0: the default
+// tolerances (rel 1e-4, abs 1e-6, rates 1e-2); BDF variant 1: without re-initialization at input changes;
+// ESDIRK variants 3, 5: the ESDIRK of that order; W-method and ESDIRK variant 30: rel 3e-4, abs 3e-6, rates
+// 3e-2 (3x looser).
 void babbling(benchmark::State& state, const std::string& name, sim::Dynamics dyn) {
   const auto m = model(name);
   sim::SolverOptions options;
   options.dynamics = dyn;
-  options.method = state.range(0) == 1 ? sim::Method::bdf : sim::Method::esdirk;
-  if (options.method == sim::Method::bdf) {
-    options.rel_tol = 1e-4;  // today's CVODE defaults
-    options.abs_tol = 1e-6;
-    options.rate_abs_tol = 1e-2;
-    if (state.range(1) == 1) options.reinit_on_input_change = false;
-  } else if (state.range(1) != 0) {
+  options.method = state.range(0) == 1 ? sim::Method::bdf
+                   : state.range(0) == 2 ? sim::Method::esdirk
+                                         : sim::Method::rosenbrock_w;
+  if (options.method == sim::Method::bdf && state.range(1) == 1) options.reinit_on_input_change = false;
+  if (options.method == sim::Method::esdirk && (state.range(1) == 3 || state.range(1) == 5))
     options.esdirk_order = static_cast<int>(state.range(1));
+  if (state.range(1) == 30) {
+    options.rel_tol = 3e-4;
+    options.abs_tol = 3e-6;
   }
   const std::vector<Eigen::Vector3d>& tight = tight_solution(name, dyn);
   sim::Simulator sim(m, options);
@@ -195,7 +199,7 @@ void BM_Babbling_1section_second(benchmark::State& s) { babbling(s, "octopus-1se
 void BM_Babbling_1section_first(benchmark::State& s) { babbling(s, "octopus-1section.pbtxt", sim::Dynamics::first_order); }
 void BM_Babbling_4section_second(benchmark::State& s) { babbling(s, "octopus-4section-tapered.pbtxt", sim::Dynamics::second_order); }
 void BM_Babbling_4section_first(benchmark::State& s) { babbling(s, "octopus-4section-tapered.pbtxt", sim::Dynamics::first_order); }
-#define SOFTLOOP_BABBLING_ARGS ->Args({0, 0})->Args({1, 0})->Args({0, 3})->Args({0, 5})->Unit(benchmark::kMillisecond)->Iterations(3)
+#define SOFTLOOP_BABBLING_ARGS ->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 30})->Args({0, 0})->Args({0, 30})->Unit(benchmark::kMillisecond)->Iterations(3)
 BENCHMARK(BM_Babbling_1section_second) SOFTLOOP_BABBLING_ARGS;
 BENCHMARK(BM_Babbling_1section_first) SOFTLOOP_BABBLING_ARGS;
 BENCHMARK(BM_Babbling_4section_second) SOFTLOOP_BABBLING_ARGS;

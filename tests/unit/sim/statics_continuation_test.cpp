@@ -1,8 +1,9 @@
 // Statics by load continuation: equilibria at several load levels up to the largest the shipped configs permit
 // (3 N on every tendon), and a large deflection past 90 degrees (10 N, the authors' exploration step), each
 // against a fine dynamic run relaxed to rest under the same constant tensions. The first-order model is used for
-// the relaxation: its fixed points are exactly the static equilibria and it has no inertia to ring, so 2 s at
-// rel 1e-10 settle every mode (slowest ~ E / (3 eta) = 120 1/s) to rounding.
+// the relaxation: its fixed points are exactly the static equilibria and it has no inertia to ring. 10 s at
+// rel 1e-10 settle it to rounding (the single section in well under 1 s, its modes decay at ~ E / (3 eta) =
+// 120 1/s; the 4-section arm under 1.5-3 N still has a residual of 1e-4 after 2 s, 1e-14 after 8 s).
 #include "sim/simulator.hpp"
 #include "sim/statics.hpp"
 
@@ -36,7 +37,7 @@ void expect_relaxed_equilibrium(const std::shared_ptr<const rod::RodModel>& m, c
   ASSERT_TRUE(r.ok) << what << ": " << r.message;
   EXPECT_EQ(r.load_reached, 1.0);
   EXPECT_LT(statics_residual(*m, T, r.q).cwiseAbs().maxCoeff(), 1e-10) << what;
-  const Eigen::VectorXd q = relaxed(m, T, 2.0);
+  const Eigen::VectorXd q = relaxed(m, T, 10.0);
   EXPECT_LT((q - r.q).cwiseAbs().maxCoeff(), 1e-7 * r.q.cwiseAbs().maxCoeff()) << what;
 }
 

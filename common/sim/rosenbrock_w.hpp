@@ -1,0 +1,60 @@
+#pragma once
+// A Rosenbrock-W integrator for y' = f(y): ROS34PW2 (Rang & Angermann 2005, BIT 45:761-787), 4 stages, order 3
+// with an embedded order-2 solution, stiffly accurate, L-stable, and of order 3 for ANY matrix W in place of
+// the Jacobian (a W-method). So W can be frozen: the simulator's analytic Newton matrix, evaluated once at the
+// start of every advance (every zero-order-hold interval) and kept while the step size changes within it.
+//
+// One step of size h from y_n (Hairer & Wanner, Solving ODEs II, IV.7, the W form):
+//   (I - h gamma W) k_i = h f(y_n + sum_{j<i} alpha_ij k_j) + h W sum_{j<i} gamma_ij k_j,   i = 1..4
+//   y_{n+1} = y_n + sum b_i k_i,   error estimate  e = sum (b_i - bhat_i) k_i
+// Four right-hand sides and one factorization of I - h gamma W per step; no Newton iteration.
+// Step control: err = RMS(e_i / (rtol |y_i| + atol_i)) <= 1 accepts; h_new = h min(4, max(0.2, 0.9 err^(-1/3))).
+// Every integrate() ends exactly on its end time (the last step is clipped); the unclipped step size proposed
+// by the controller carries into the next call, across an input change.
+
+#include <Eigen/Core>
+
+#include <string>
+
+namespace softloop::sim {
+
+// What the integrator needs from the problem. Each returns false on a recoverable failure (the step is
+// retried with h / 4).
+class WProblem {
+ public:
+  virtual ~WProblem() = default;
+  virtual bool rhs(const Eigen::VectorXd& y, Eigen::VectorXd& f) = 0;  // f(y)
+  virtual bool set_w(const Eigen::VectorXd& y) = 0;                     // freeze W at y
+  virtual bool factor(double c) = 0;                                    // factor I - c W
+  virtual bool solve(Eigen::VectorXd& b) = 0;                           // b <- (I - c W)^-1 b
+  virtual void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) = 0;  // out = W v
+};
+
+struct WStats {
+  long steps = 0;      // accepted steps
+  long rejected = 0;   // rejected step attempts (error test or a failed evaluation)
+  long rhs_evals = 0;
+  long w_evals = 0;    // W (Jacobian) evaluations
+  long factorizations = 0;
+};
+
+class RosenbrockW {
+ public:
+  explicit RosenbrockW(int size);
+
+  // Integrates from (t, y) to t_end > t with W frozen at the start. Returns "" or why it failed (t, y then
+  // hold the last accepted state).
+  std::string integrate(WProblem& p, double& t, Eigen::VectorXd& y, double t_end, double rtol,
+                        const Eigen::VectorXd& atol, long max_steps);
+
+  // Forget the step size (a new state was set): the next integrate() starts from a small step.
+  void restart() { h_ = 0.0; }
+  const WStats& stats() const { return stats_; }
+
+ private:
+  Eigen::VectorXd k_[4], Y_, f_, Wv_, acc_, err_;
+  double h_ = 0.0;
+  WStats stats_;
+};
+
+}  // namespace softloop::sim
