@@ -1,6 +1,8 @@
 // softloop-sim's library: input parsing, the trajectory file, and bad input leaving no output file behind.
 #include "sim/offline.hpp"
 
+#include "sim/simulator.hpp"
+
 #include "rod/config.hpp"
 #include "../rod/test_models.hpp"
 
@@ -104,6 +106,88 @@ TEST_F(Offline, RejectsBadInputWithoutLeavingAFile) {
   o.step.reset();
   o.model_path = path("nomodel.pbtxt");
   expect_rejected(o, "nomodel.pbtxt");
+}
+
+// The cells of a CSV row, as numbers.
+std::vector<double> cells(const std::string& row) {
+  std::vector<double> out;
+  std::stringstream ss(row);
+  for (std::string c; std::getline(ss, c, ',');) out.push_back(std::stod(c));
+  return out;
+}
+
+TEST_F(Offline, InitialRestIsTheUnloadedEquilibrium) {
+  OfflineOptions o = options();
+  o.duration = 0.02;
+  run_offline(o);  // the default: rest
+  const auto rows = lines(o.out_path);
+  const Eigen::VectorXd rest = Simulator(rod::load_model(o.model_path)).equilibrium();
+  const std::vector<double> first = cells(rows[1]);
+  ASSERT_EQ(first.size(), 17u);
+  EXPECT_EQ(first[0], 0.0);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(first[11 + i], rest(i), 1e-8 * rest.cwiseAbs().maxCoeff()) << "q" << i;
+}
+
+TEST_F(Offline, InitialStraightStartsAtXiStarAtRest) {
+  OfflineOptions o = options();
+  o.initial = "straight";
+  o.rates = true;
+  o.duration = 0.05;
+  run_offline(o);
+  const auto rows = lines(o.out_path);
+  EXPECT_EQ(rows[0], "t,x,y,z,qw,qx,qy,qz,T0,T1,T2,q0,q1,q2,q3,q4,q5,qd0,qd1,qd2,qd3,qd4,qd5");
+  const std::vector<double> first = cells(rows[1]), later = cells(rows.back());
+  ASSERT_EQ(first.size(), 23u);
+  EXPECT_EQ(first[0], 0.0);
+  EXPECT_NEAR(first[1], 0.098, 1e-12);  // the straight tip: L along the base's x axis, at the origin's height
+  EXPECT_NEAR(first[3], 0.0, 1e-12);
+  for (int i = 11; i < 23; ++i) EXPECT_EQ(first[static_cast<std::size_t>(i)], 0.0) << "column " << i;
+  EXPECT_LT(later[3], -1e-4) << "then it sags under gravity (z up)";
+}
+
+TEST_F(Offline, InitialFromAFileContinuesAnEarlierRun) {
+  OfflineOptions o = options();
+  o.step = "1,0,0@0";
+  o.rates = true;
+  o.duration = 0.1;
+  o.out_path = path("first.csv");
+  run_offline(o);
+  const auto first_rows = lines(o.out_path);
+  const std::vector<double> end = cells(first_rows.back());
+  o.initial = o.out_path;
+  o.out_path = path("second.csv");
+  o.duration = 0.05;
+  run_offline(o);
+  const std::vector<double> start = cells(lines(o.out_path)[1]);
+  ASSERT_EQ(start.size(), end.size());
+  EXPECT_EQ(start[0], 0.0);
+  for (std::size_t i = 11; i < 23; ++i) EXPECT_EQ(start[i], end[i]) << "q / qd column " << i;  // 9 digits both
+  EXPECT_NE(end[17], 0.0) << "the rates of a moving arm are written";
+  // a file without rates starts at rest in its configuration
+  o.initial = write("q_only.csv", "t,q0,q1,q2,q3,q4,q5\n0,0.1,0.2,0.3,0.01,0.02,0.03\n");
+  o.rates = true;
+  o.out_path = path("third.csv");
+  run_offline(o);
+  const std::vector<double> third = cells(lines(o.out_path)[1]);
+  EXPECT_EQ(third[13], 0.3);
+  for (std::size_t i = 17; i < 23; ++i) EXPECT_EQ(third[i], 0.0);
+}
+
+TEST_F(Offline, RejectsABadInitialStateWithoutLeavingAFile) {
+  OfflineOptions o = options();
+  o.initial = path("none.csv");
+  expect_rejected(o, "none.csv: cannot open");
+  o.initial = write("few.csv", "t,q0,q1\n0,1,2\n");
+  expect_rejected(o, "few.csv: no column q2");
+  o.initial = write("nan.csv", "q0,q1,q2,q3,q4,q5\n0,0,x,0,0,0\n");
+  expect_rejected(o, "nan.csv:2: q2 = 'x': not a number");
+  o.initial = write("many.csv", "q0,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0,0\n");
+  expect_rejected(o, "many.csv: column q6");
+  o.initial = write("empty.csv", "q0,q1,q2,q3,q4,q5\n");
+  expect_rejected(o, "empty.csv: no data row");
+  o.initial = "straight";
+  o.statics = true;
+  expect_rejected(o, "--statics: takes no --initial");
 }
 
 }  // namespace
