@@ -219,6 +219,40 @@ TEST_F(CosimProcesses, PosesMatchSoftloopSimOnTheSameInputs) {
   std::printf("largest difference to softloop-sim: %.3g m over %zu poses\n", worst, r.poses.size());
   EXPECT_LE(worst, 1e-9);
 }
+
+// --initial straight (issue 13) on both: the physics service and softloop-sim start from xi = xi* at rest and
+// then agree on every pose; the first pose differs from the default start's (the sagged rest state).
+TEST_F(CosimProcesses, InitialStraightMatchesSoftloopSim) {
+  RunOptions o;
+  o.physics = {"--initial", "straight"};
+  const RunResult r = run(o);
+  expect_clean_exit(r);
+  ASSERT_EQ(r.poses.size(), 100u);
+  Process sim({SOFTLOOP_SIM_CLI, "--model", kModel, "--inputs", dir_ + "/inputs.csv", "--duration", "1", "--dt-out",
+               "0.01", "--initial", "straight", "--out", dir_ + "/sim.csv"},
+              dir_ + "/sim.log");
+  ASSERT_EQ(sim.wait(60s), 0) << sim.log();
+  std::ifstream in(dir_ + "/sim.csv");
+  std::string line;
+  std::getline(in, line);
+  std::map<long long, std::array<double, 3>> rows;
+  while (std::getline(in, line)) {
+    std::istringstream cells(line);
+    double t, x, y, z;
+    char c;
+    cells >> t >> c >> x >> c >> y >> c >> z;
+    rows[std::llround(t * 1e9)] = {x, y, z};
+  }
+  EXPECT_NEAR(rows.at(0)[0], 0.098, 1e-12);  // softloop-sim's first row: the straight tip
+  EXPECT_NEAR(rows.at(0)[2], 0.0, 1e-12);
+  double worst = 0;
+  for (const Pose& p : r.poses) {
+    ASSERT_TRUE(rows.contains(p.sample)) << "no softloop-sim row at t = " << p.sample << " ns";
+    const auto& q = rows.at(p.sample);
+    worst = std::max({worst, std::abs(p.x - q[0]), std::abs(p.y - q[1]), std::abs(p.z - q[2])});
+  }
+  EXPECT_LE(worst, 1e-9);
+}
 #endif
 
 TEST_F(CosimProcesses, LatencyDelaysEveryPoseExactly) {
