@@ -48,7 +48,7 @@ struct OfflineOptions {
   double rate_abs_tol = -1.0;  // < 0: 1e4 abs_tol
   std::string initial = "rest";  // rest | straight | a CSV file (sim/initial_state.hpp); the first output row
   bool rates = false;            // also write the rates qd0..qd{n-1} [1/s] (a file --initial can restart from)
-  Method method = Method::esdirk;
+  Method method = Method::bdf;    // the integrator (sim/simulator.hpp)
   bool statics = false;
   std::optional<std::string> tensions;  // for statics
   bool (*should_stop)() = nullptr;      // polled every output row: true aborts the run (no file left)
