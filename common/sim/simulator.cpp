@@ -41,7 +41,7 @@ struct Simulator::Impl final : WProblem {
   bool failed = false;
   SolverStats totals;  // counters of finished CVODE runs (CVodeReInit resets CVODE's own; ARKStepReset does not)
 
-  // Declared in creation order, so destroyed in reverse: CVODE first, the context last.
+  // Declared in creation order, so destroyed in reverse: CVODE / ARKStep first, the context last.
   sundials::Context ctx;
   sundials::Vector y;
   sundials::Matrix A;
@@ -50,7 +50,7 @@ struct Simulator::Impl final : WProblem {
   sundials::ARKStepMem ark;  // Method::esdirk
   // Method::rosenbrock_w: the integrator, its state and W: second order W = [[0, I], [W21, W22]], first order W.
   RosenbrockW rw;
-  Eigen::VectorXd rw_y, rw_atol, rw_f_in;
+  Eigen::VectorXd rw_y, rw_atol;
   Eigen::MatrixXd W21, W22, S_work;
   Eigen::PartialPivLU<Eigen::MatrixXd> S_lu;
   double w_c = 0.0;
@@ -63,7 +63,7 @@ struct Simulator::Impl final : WProblem {
         q(Eigen::VectorXd::Zero(n)), q_dot(Eigen::VectorXd::Zero(n)),
         tension(Eigen::VectorXd::Zero(model.n_tendons())), force(n), q_ddot(n), f_work(n),
         qw(Eigen::VectorXd::Zero(n)), qdw(Eigen::VectorXd::Zero(n)), drag_work(n), dF_dv(n, n), jac_work(n, n),
-        H_llt(n), rw(n_state), rw_y(n_state), rw_atol(n_state), rw_f_in(n_state), W21(n, n), W22(n, n),
+        H_llt(n), rw(n_state), rw_y(n_state), rw_atol(n_state), W21(n, n), W22(n, n),
         S_work(n, n), S_lu(n) {}
   Eigen::LLT<Eigen::MatrixXd> H_llt;
 
@@ -156,8 +156,12 @@ struct Simulator::Impl final : WProblem {
   // (x2 = S^-1 (b2 + c W21 b1), x1 = b1 + c x2); first order: I - c W21.
   bool factor(double c) override {
     w_c = c;
-    S_work = (options.dynamics == Dynamics::second_order ? Eigen::MatrixXd(-c * W22 - c * c * W21)
-                                                          : Eigen::MatrixXd(-c * W21));
+    if (options.dynamics == Dynamics::second_order) {
+      S_work.noalias() = -c * W22;
+      S_work.noalias() -= (c * c) * W21;
+    } else {
+      S_work.noalias() = -c * W21;
+    }
     S_work.diagonal().array() += 1.0;
     S_lu.compute(S_work);
     return S_lu.matrixLU().diagonal().cwiseAbs().minCoeff() > 0.0;
