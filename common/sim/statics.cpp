@@ -172,7 +172,7 @@ StaticsResult solve_statics(const rod::RodModel& model, const Eigen::VectorXd& t
   //    then continuation in the tensions.
   // 3. If that fails (or there are no tensions): from straight, continuation in all loads together.
   double reached = 0.0;
-  const bool tensions = tension.size() == model.n_tendons() && tension.cwiseAbs().maxCoeff() > 0.0;
+  const bool tensions = tension.size() > 0 && tension.size() == model.n_tendons() && tension.cwiseAbs().maxCoeff() > 0.0;
   if (tensions) {
     p.q.setZero();
     p.tension.setZero();
