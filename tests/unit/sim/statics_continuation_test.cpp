@@ -108,7 +108,7 @@ TEST(Continuation, AFailureNamesTheLoadReached) {
   Eigen::VectorXd T(1);
   T << 1e6;
   const StaticsResult r = solve_statics(*m, T);
-  if (r.ok) GTEST_SKIP() << "an equilibrium exists even here (residual " << r.residual << ")";
+  ASSERT_FALSE(r.ok) << "an equilibrium found even here (residual " << r.residual << ")";
   EXPECT_LT(r.load_reached, 1.0);
   EXPECT_NE(r.message.find("stopped at"), std::string::npos) << r.message;
 }
