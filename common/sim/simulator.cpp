@@ -6,6 +6,7 @@
 #include "rod/tendon.hpp"
 #include "sim/block_linear_solver.hpp"
 #include "sim/first_order.hpp"
+#include "sim/rosenbrock_w.hpp"
 #include "sim/statics.hpp"
 #include "sim/sundials.hpp"
 
@@ -14,6 +15,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 #include <cmath>
 #include <sstream>
@@ -21,7 +23,7 @@
 
 namespace softloop::sim {
 
-struct Simulator::Impl {
+struct Simulator::Impl final : WProblem {
   std::shared_ptr<const rod::RodModel> model_ptr;
   const rod::RodModel& model;
   SolverOptions options;
@@ -37,15 +39,23 @@ struct Simulator::Impl {
   double t = 0.0;
   bool need_reinit = true;
   bool failed = false;
-  SolverStats totals;  // counters of finished CVODE runs (CVodeReInit resets CVODE's own)
+  SolverStats totals;  // counters of finished CVODE runs (CVodeReInit resets CVODE's own; ARKStepReset does not)
 
-  // Declared in creation order, so destroyed in reverse: CVODE first, the context last.
+  // Declared in creation order, so destroyed in reverse: CVODE / ARKStep first, the context last.
   sundials::Context ctx;
   sundials::Vector y;
   sundials::Matrix A;
   sundials::LinearSolver LS;
-  sundials::CVodeMem cvode;
+  sundials::CVodeMem cvode;  // Method::bdf
+  sundials::ARKStepMem ark;  // Method::esdirk
+  // Method::rosenbrock_w: the integrator, its state and W: second order W = [[0, I], [W21, W22]], first order W.
+  RosenbrockW rw;
+  Eigen::VectorXd rw_y, rw_atol;
+  Eigen::MatrixXd W21, W22, S_work;
+  Eigen::PartialPivLU<Eigen::MatrixXd> S_lu;
+  double w_c = 0.0;
   std::string last_cvode_error;
+  bool fresh_step_size = true;  // the next reinit() lets the integrator choose its first step anew
 
   Impl(std::shared_ptr<const rod::RodModel> m, SolverOptions o)
       : model_ptr(std::move(m)), model(*model_ptr), options(o), n(model.n_q()),
@@ -53,7 +63,8 @@ struct Simulator::Impl {
         q(Eigen::VectorXd::Zero(n)), q_dot(Eigen::VectorXd::Zero(n)),
         tension(Eigen::VectorXd::Zero(model.n_tendons())), force(n), q_ddot(n), f_work(n),
         qw(Eigen::VectorXd::Zero(n)), qdw(Eigen::VectorXd::Zero(n)), drag_work(n), dF_dv(n, n), jac_work(n, n),
-        H_llt(n) {}
+        H_llt(n), rw(n_state), rw_y(n_state), rw_atol(n_state), W21(n, n), W22(n, n),
+        S_work(n, n), S_lu(n) {}
   Eigen::LLT<Eigen::MatrixXd> H_llt;
 
   // y' = f(t, y); 0 ok, 1 recoverable (CVODE retries with a smaller step), -1 fatal.
@@ -97,36 +108,84 @@ struct Simulator::Impl {
     q_dot = qdw;
   }
 
-  // The Newton iteration matrix's Jacobian df/dy from the dominant linear terms (see SolverOptions).
-  int jacobian(const double* y_in, SUNMatrix J_out) {
-    Eigen::Map<Eigen::MatrixXd> A(SUNDenseMatrix_Data(J_out), n_state, n_state);  // column-major
-    A.setZero();
+  // The Newton iteration matrix's Jacobian df/dy from the dominant linear terms (see SolverOptions):
+  //   second order: the blocks W21 = d(q_ddot)/dq ~ -M^-1 K and W22 = d(q_ddot)/dq_dot ~ -M^-1 (D - dF_drag/dq_dot)
+  //   first order:  W21 = d(q_dot)/dq ~ -(D - dF_drag/dq_dot)^-1 K
+  bool linear_jacobian(const double* y_in) {
+    qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
     if (options.dynamics == Dynamics::second_order) {
-      qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
       qdw = Eigen::Map<const Eigen::VectorXd>(y_in + n, n);
       rod::dynamics(model, qw, qdw, data);
       rod::drag_force(model, data, qdw, drag_work, &dF_dv);
       M_llt.compute(data.M);
-      if (M_llt.info() != Eigen::Success) return 1;
-      A.topRightCorner(n, n).setIdentity();
-      jac_work = model.K;
-      M_llt.solveInPlace(jac_work);
-      A.bottomLeftCorner(n, n) = -jac_work;
-      jac_work = model.D - dF_dv;
-      M_llt.solveInPlace(jac_work);
-      A.bottomRightCorner(n, n) = -jac_work;
-    } else {
-      qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
-      if (!first_order_rate()) return 1;
-      rod::drag_force(model, data, qdw, drag_work, &dF_dv);
-      jac_work = model.D - dF_dv;
-      H_llt.compute(jac_work);
-      if (H_llt.info() != Eigen::Success) return 1;
-      jac_work = model.K;
-      H_llt.solveInPlace(jac_work);
-      A = -jac_work;
+      if (M_llt.info() != Eigen::Success) return false;
+      W21 = -model.K;
+      M_llt.solveInPlace(W21);
+      W22 = dF_dv - model.D;
+      M_llt.solveInPlace(W22);
+      return W21.allFinite() && W22.allFinite();
     }
-    return A.allFinite() ? 0 : 1;
+    if (!first_order_rate()) return false;
+    rod::drag_force(model, data, qdw, drag_work, &dF_dv);
+    jac_work = model.D - dF_dv;
+    H_llt.compute(jac_work);
+    if (H_llt.info() != Eigen::Success) return false;
+    W21 = -model.K;
+    H_llt.solveInPlace(W21);
+    return W21.allFinite();
+  }
+
+  int jacobian(const double* y_in, SUNMatrix J_out) {
+    Eigen::Map<Eigen::MatrixXd> A(SUNDenseMatrix_Data(J_out), n_state, n_state);  // column-major
+    if (!linear_jacobian(y_in)) return 1;
+    if (options.dynamics == Dynamics::second_order) {
+      A.setZero();
+      A.topRightCorner(n, n).setIdentity();
+      A.bottomLeftCorner(n, n) = W21;
+      A.bottomRightCorner(n, n) = W22;
+    } else {
+      A = W21;
+    }
+    return 0;
+  }
+
+  // WProblem (sim/rosenbrock_w.hpp) over the same right-hand side and W.
+  bool rhs(const Eigen::VectorXd& y_in, Eigen::VectorXd& f) override { return rhs(y_in.data(), f.data()) == 0; }
+  bool set_w(const Eigen::VectorXd& y_in) override { return linear_jacobian(y_in.data()); }
+  // second order: I - c W = [[I, -c I], [-c W21, I - c W22]] by its Schur complement S = I - c W22 - c^2 W21
+  // (x2 = S^-1 (b2 + c W21 b1), x1 = b1 + c x2); first order: I - c W21.
+  bool factor(double c) override {
+    w_c = c;
+    if (options.dynamics == Dynamics::second_order) {
+      S_work.noalias() = -c * W22;
+      S_work.noalias() -= (c * c) * W21;
+    } else {
+      S_work.noalias() = -c * W21;
+    }
+    S_work.diagonal().array() += 1.0;
+    S_lu.compute(S_work);
+    return S_lu.matrixLU().diagonal().cwiseAbs().minCoeff() > 0.0;
+  }
+  bool solve(Eigen::VectorXd& b) override {
+    if (options.dynamics == Dynamics::second_order) {
+      f_work = b.tail(n);
+      f_work.noalias() += w_c * (W21 * b.head(n));
+      b.tail(n) = S_lu.solve(f_work);
+      b.head(n) += w_c * b.tail(n);
+    } else {
+      f_work = S_lu.solve(b);
+      b = f_work;
+    }
+    return true;
+  }
+  void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) override {
+    if (options.dynamics == Dynamics::second_order) {
+      out.head(n) = v.tail(n);
+      out.tail(n).noalias() = W21 * v.head(n);
+      out.tail(n).noalias() += W22 * v.tail(n);
+    } else {
+      out.noalias() = W21 * v;
+    }
   }
 
   static int jac_callback(realtype, N_Vector y_in, N_Vector, SUNMatrix J_out, void* user, N_Vector, N_Vector, N_Vector) {
@@ -135,6 +194,10 @@ struct Simulator::Impl {
     } catch (...) {
       return -1;
     }
+  }
+
+  static int ark_rhs_callback(realtype, N_Vector y_in, N_Vector y_dot, void* user) {
+    return rhs_callback(0.0, y_in, y_dot, user);
   }
 
   static int rhs_callback(realtype, N_Vector y_in, N_Vector y_dot, void* user) {
@@ -153,33 +216,65 @@ struct Simulator::Impl {
   }
 
   void setup() {
-    using sundials::check;
     y = sundials::serial_vector(n_state, ctx);
     write_state();
-    cvode.reset(sundials::check_created(CVodeCreate(CV_BDF, ctx), "CVodeCreate"));
-    check(CVodeInit(cvode.get(), rhs_callback, t, y.get()), "CVodeInit");
-    check(CVodeSetUserData(cvode.get(), this), "CVodeSetUserData");
-    if (options.dynamics == Dynamics::second_order) {
-      const double rate_abs_tol = options.rate_abs_tol < 0.0 ? 1e4 * options.abs_tol : options.rate_abs_tol;
-      const sundials::Vector atol = sundials::serial_vector(n_state, ctx);
-      Eigen::Map<Eigen::VectorXd> a(N_VGetArrayPointer(atol.get()), n_state);
-      a.head(n).setConstant(options.abs_tol);
-      a.tail(n).setConstant(rate_abs_tol);
-      check(CVodeSVtolerances(cvode.get(), options.rel_tol, atol.get()), "CVodeSVtolerances");
-    } else {
-      check(CVodeSStolerances(cvode.get(), options.rel_tol, options.abs_tol), "CVodeSStolerances");
-    }
-    check(CVodeSetMaxNumSteps(cvode.get(), options.max_steps), "CVodeSetMaxNumSteps");
-    check(CVodeSetErrHandlerFn(cvode.get(), error_callback, this), "CVodeSetErrHandlerFn");
     A.reset(sundials::check_created(SUNDenseMatrix(n_state, n_state, ctx), "SUNDenseMatrix"));
     // second order with the analytic Newton matrix: the block (Schur complement) solver; else dense LU
     LS.reset(sundials::check_created(options.dynamics == Dynamics::second_order && options.analytic_jacobian
                                          ? make_block_linear_solver(n, ctx)
                                          : SUNLinSol_Dense(y.get(), A.get(), ctx),
                                      "linear solver creation"));
+    if (options.method == Method::bdf)
+      setup_cvode();
+    else if (options.method == Method::esdirk)
+      setup_arkstep();
+    else
+      rw_atol = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(absolute_tolerances().get()), n_state);
+    need_reinit = false;
+  }
+
+  // Absolute tolerances: abs_tol on q, rate_abs_tol on q_dot (second order).
+  sundials::Vector absolute_tolerances() {
+    const double rate_abs_tol = options.rate_abs_tol < 0.0 ? 1e4 * options.abs_tol : options.rate_abs_tol;
+    sundials::Vector atol = sundials::serial_vector(n_state, ctx);
+    Eigen::Map<Eigen::VectorXd> a(N_VGetArrayPointer(atol.get()), n_state);
+    a.head(n).setConstant(options.abs_tol);
+    if (options.dynamics == Dynamics::second_order) a.tail(n).setConstant(rate_abs_tol);
+    return atol;
+  }
+
+  void setup_cvode() {
+    using sundials::check;
+    cvode.reset(sundials::check_created(CVodeCreate(CV_BDF, ctx), "CVodeCreate"));
+    check(CVodeInit(cvode.get(), rhs_callback, t, y.get()), "CVodeInit");
+    check(CVodeSetUserData(cvode.get(), this), "CVodeSetUserData");
+    const sundials::Vector atol = absolute_tolerances();
+    check(CVodeSVtolerances(cvode.get(), options.rel_tol, atol.get()), "CVodeSVtolerances");
+    check(CVodeSetMaxNumSteps(cvode.get(), options.max_steps), "CVodeSetMaxNumSteps");
+    check(CVodeSetErrHandlerFn(cvode.get(), error_callback, this), "CVodeSetErrHandlerFn");
     check(CVodeSetLinearSolver(cvode.get(), LS.get(), A.get()), "CVodeSetLinearSolver");
     if (options.analytic_jacobian) check(CVodeSetJacFn(cvode.get(), jac_callback), "CVodeSetJacFn");
-    need_reinit = false;
+  }
+
+  // ARKStep, fully implicit (y' = f_I(t, y), no explicit part), an L-stable stiffly accurate ESDIRK table.
+  void setup_arkstep() {
+    using sundials::check;
+    ARKODE_DIRKTableID table = ARKODE_ESDIRK436L2SA_6_3_4;
+    if (options.esdirk_order == 3) table = ARKODE_ESDIRK324L2SA_4_2_3;
+    if (options.esdirk_order == 5) table = ARKODE_ESDIRK547L2SA2_7_4_5;
+    ark.reset(sundials::check_created(ARKStepCreate(nullptr, ark_rhs_callback, t, y.get(), ctx), "ARKStepCreate"));
+    check(ARKStepSetUserData(ark.get(), this), "ARKStepSetUserData");
+    check(ARKStepSetTableNum(ark.get(), table, ARKODE_ERK_NONE), "ARKStepSetTableNum");
+    const sundials::Vector atol = absolute_tolerances();
+    check(ARKStepSVtolerances(ark.get(), options.rel_tol, atol.get()), "ARKStepSVtolerances");
+    check(ARKStepSetMaxNumSteps(ark.get(), options.max_steps), "ARKStepSetMaxNumSteps");
+    check(ARKStepSetErrHandlerFn(ark.get(), error_callback, this), "ARKStepSetErrHandlerFn");
+    check(ARKStepSetLinearSolver(ark.get(), LS.get(), A.get()), "ARKStepSetLinearSolver");
+    if (options.analytic_jacobian) check(ARKStepSetJacFn(ark.get(), jac_callback), "ARKStepSetJacFn");
+    // measured under 100 Hz babbling (README, Physics): the interpolant predictor and a looser Newton test
+    // (0.5 instead of 0.1) take ~20 % fewer right-hand sides at the same tip error
+    check(ARKStepSetPredictorMethod(ark.get(), 1), "ARKStepSetPredictorMethod");
+    check(ARKStepSetNonlinConvCoef(ark.get(), 0.5), "ARKStepSetNonlinConvCoef");
   }
 
   void write_state() {
@@ -194,29 +289,57 @@ struct Simulator::Impl {
     if (options.dynamics == Dynamics::second_order) q_dot = Eigen::Map<const Eigen::VectorXd>(p + n, n);
   }
 
-  SolverStats cvode_counters() const {
+  SolverStats counters() const {
     using sundials::check;
     SolverStats s;
-    long nfe = 0, nfeLS = 0, nje = 0, nst = 0;
-    check(CVodeGetNumSteps(cvode.get(), &nst), "CVodeGetNumSteps");
-    check(CVodeGetNumRhsEvals(cvode.get(), &nfe), "CVodeGetNumRhsEvals");
-    check(CVodeGetNumLinRhsEvals(cvode.get(), &nfeLS), "CVodeGetNumLinRhsEvals");
-    check(CVodeGetNumJacEvals(cvode.get(), &nje), "CVodeGetNumJacEvals");
+    long nfe = 0, nfi = 0, nfeLS = 0, nje = 0, nst = 0, nsetups = 0;
+    if (options.method == Method::rosenbrock_w) {
+      const WStats& w = rw.stats();
+      nst = w.steps;
+      nfi = w.rhs_evals;
+      nje = w.w_evals;
+      nsetups = w.factorizations;
+    } else if (options.method == Method::bdf) {
+      check(CVodeGetNumSteps(cvode.get(), &nst), "CVodeGetNumSteps");
+      check(CVodeGetNumRhsEvals(cvode.get(), &nfi), "CVodeGetNumRhsEvals");
+      check(CVodeGetNumLinRhsEvals(cvode.get(), &nfeLS), "CVodeGetNumLinRhsEvals");
+      check(CVodeGetNumJacEvals(cvode.get(), &nje), "CVodeGetNumJacEvals");
+      check(CVodeGetNumLinSolvSetups(cvode.get(), &nsetups), "CVodeGetNumLinSolvSetups");
+    } else {
+      check(ARKStepGetNumSteps(ark.get(), &nst), "ARKStepGetNumSteps");
+      check(ARKStepGetNumRhsEvals(ark.get(), &nfe, &nfi), "ARKStepGetNumRhsEvals");
+      check(ARKStepGetNumLinRhsEvals(ark.get(), &nfeLS), "ARKStepGetNumLinRhsEvals");
+      check(ARKStepGetNumJacEvals(ark.get(), &nje), "ARKStepGetNumJacEvals");
+      check(ARKStepGetNumLinSolvSetups(ark.get(), &nsetups), "ARKStepGetNumLinSolvSetups");
+    }
     s.steps = nst;
-    s.rhs_evals = nfe + nfeLS;
+    s.rhs_evals = nfe + nfi + nfeLS;
     s.jac_evals = nje;
+    s.lin_setups = nsetups;
     return s;
   }
 
-  // Restarts CVODE at (t, q, q_dot); throws (caught by Simulator::advance) if CVODE refuses.
+  // Restarts the integrator at (t, q, q_dot); throws (caught by Simulator::advance) if SUNDIALS refuses.
+  //   BDF: CVodeReInit (its counters restart: added to the totals first).
+  //   ESDIRK: ARKStepReset (counters, step size and Newton matrix kept; the first stage's f(t, y) is recomputed
+  //           with the current input).
   void reinit() {
-    const SolverStats c = cvode_counters();
-    totals.steps += c.steps;
-    totals.rhs_evals += c.rhs_evals;
-    totals.jac_evals += c.jac_evals;
     write_state();
-    sundials::check(CVodeReInit(cvode.get(), t, y.get()), "CVodeReInit");
+    if (options.method == Method::rosenbrock_w) {
+      if (fresh_step_size) rw.restart();
+    } else if (options.method == Method::bdf) {
+      const SolverStats c = counters();
+      totals.steps += c.steps;
+      totals.rhs_evals += c.rhs_evals;
+      totals.jac_evals += c.jac_evals;
+      totals.lin_setups += c.lin_setups;
+      sundials::check(CVodeReInit(cvode.get(), t, y.get()), "CVodeReInit");
+    } else {
+      if (fresh_step_size) sundials::check(ARKStepSetInitStep(ark.get(), 0.0), "ARKStepSetInitStep");
+      sundials::check(ARKStepReset(ark.get(), t, y.get()), "ARKStepReset");
+    }
     need_reinit = false;
+    fresh_step_size = false;
   }
 
   StepResult advance(double dt) {
@@ -225,14 +348,32 @@ struct Simulator::Impl {
       return {StepStatus::solver_failure, "advance: dt = " + std::to_string(dt) + ": must be finite and > 0"};
     if (need_reinit) reinit();
     const double t_target = t + dt;
-    sundials::check(CVodeSetStopTime(cvode.get(), t_target), "CVodeSetStopTime");
     double t_reached = t;
     last_cvode_error.clear();
-    const int flag = CVode(cvode.get(), t_target, y.get(), &t_reached, CV_NORMAL);
+    int flag = 0;
+    std::string solver_name;
+    if (options.method == Method::rosenbrock_w) {
+      rw_y = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(y.get()), n_state);
+      double tw = t;
+      const std::string why = rw.integrate(*this, tw, rw_y, t_target, options.rel_tol, rw_atol, options.max_steps);
+      t_reached = tw;
+      Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(y.get()), n_state) = rw_y;
+      if (!why.empty()) {
+        flag = -1;
+        solver_name = "Rosenbrock-W: " + why;
+      }
+    } else if (options.method == Method::bdf) {
+      sundials::check(CVodeSetStopTime(cvode.get(), t_target), "CVodeSetStopTime");
+      flag = CVode(cvode.get(), t_target, y.get(), &t_reached, CV_NORMAL);
+      if (flag < 0) solver_name = "CVODE " + sundials::take_flag_name(CVodeGetReturnFlagName(flag), "failure");
+    } else {
+      sundials::check(ARKStepSetStopTime(ark.get(), t_target), "ARKStepSetStopTime");
+      flag = ARKStepEvolve(ark.get(), t_target, y.get(), &t_reached, ARK_NORMAL);
+      if (flag < 0) solver_name = "ARKStep " + sundials::take_flag_name(ARKStepGetReturnFlagName(flag), "failure");
+    }
     if (flag < 0) {
       failed = true;
-      std::string msg = "CVODE " + sundials::take_flag_name(CVodeGetReturnFlagName(flag), "failure") + " at t = " +
-                        std::to_string(t_reached) + " s";
+      std::string msg = solver_name + " at t = " + std::to_string(t_reached) + " s";
       if (!last_cvode_error.empty()) msg += ": " + last_cvode_error;
       spdlog::warn("simulator: {}", msg);
       t = t_reached;
@@ -253,6 +394,15 @@ struct Simulator::Impl {
 
 std::string to_string(Dynamics dynamics) {
   return dynamics == Dynamics::first_order ? "first_order" : "second_order";
+}
+
+std::string to_string(Method method) {
+  switch (method) {
+    case Method::rosenbrock_w: return "rosenbrock_w";
+    case Method::esdirk: return "esdirk";
+    case Method::bdf: return "bdf";
+  }
+  return "?";
 }
 
 Simulator::Simulator(std::shared_ptr<const rod::RodModel> model, SolverOptions options) {
@@ -286,7 +436,8 @@ void Simulator::set_tensions(const Eigen::VectorXd& tension) {
   }
   if (tension != impl_->tension) {
     impl_->tension = tension;
-    if (impl_->options.reinit_on_input_change) impl_->need_reinit = true;
+    // a one-step method must at least recompute f at the step start: always reset ARKStep
+    if (impl_->options.reinit_on_input_change || impl_->options.method != Method::bdf) impl_->need_reinit = true;
   }
 }
 
@@ -319,6 +470,7 @@ void Simulator::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot
   }
   impl_->failed = false;
   impl_->need_reinit = true;
+  impl_->fresh_step_size = true;
 }
 
 double Simulator::time() const { return impl_->t; }
@@ -340,11 +492,12 @@ TipPose Simulator::tip_pose() const {
 }
 
 SolverStats Simulator::stats() const {
-  const SolverStats c = impl_->cvode_counters();
+  const SolverStats c = impl_->counters();
   SolverStats s = impl_->totals;
   s.steps += c.steps;
   s.rhs_evals += c.rhs_evals;
   s.jac_evals += c.jac_evals;
+  s.lin_setups += c.lin_setups;
   return s;
 }
 
