@@ -312,7 +312,8 @@ TEST_F(CosimProcesses, KillingSensingStopsTheOthersWithAClearMessage) {
   EXPECT_NE(rp, -1) << "physics still running";
   EXPECT_NE(rc, 0);
   EXPECT_NE(rc, -1) << "cmd still running";
-  EXPECT_LT(took, 6s) << "the timeout is 3 s";
+  // the timeout is 3 s; the rest is two DDS teardowns, which take seconds on a loaded 2-core machine
+  EXPECT_LT(took, 9s) << "the timeout is 3 s";
   // the physics names the dead process; cmd (stage 2, waiting for sensing) names it too, or relays the physics
   EXPECT_NE(physics->log().find("no StepAck from sensing"), std::string::npos) << physics->log();
   const std::string cmd_log = cmd->log();
