@@ -11,6 +11,8 @@ packages=(
   libprotobuf-dev protobuf-compiler                         # Protobuf 3.21
   libspdlog-dev libcli11-dev                                # logging, command lines
   libssl-dev                                                # OpenSSL 3.0 (SHA-256 of datasets)
+  libsqlite3-dev                                            # SQLite 3.40: softloop-record's files
+  cyclonedds-dev cyclonedds-tools                           # Cyclone DDS 0.10 + idlc: the interoperability test
   libgtest-dev libgmock-dev libbenchmark-dev                # tests and benchmarks
   python3 python3-matplotlib                                # run plots
   docker-compose                                            # validates deploy/compose.yaml (no engine needed)

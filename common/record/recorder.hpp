@@ -1,0 +1,39 @@
+#pragma once
+// softloop-record's loop: discovers the domain's topics (introspect::Observer), subscribes to every chosen one as
+// soon as a writer and its type are known (reliable keep-all when the writers allow it), and stores every sample
+// with its writer GUID, sequence number and timestamps in the Store, in transactions of at most `commit_period`
+// or `commit_max` samples. Gaps in a writer's sequence numbers are stored and counted (record/gaps.hpp). On stop
+// (stop_requested(), or `duration_s`) the readers are deleted first, then what they delivered is committed: a
+// recording stopped by SIGINT/SIGTERM is complete up to that moment.
+
+#include <chrono>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <proto/introspect.pb.h>
+
+namespace softloop::record {
+
+struct RecorderOptions {
+  int domain_id = 0;
+  std::string out;                               // the .db file (must not exist)
+  std::vector<std::string> topics;               // empty: every topic; a name without '/' also matches "softloop/NAME"
+  double duration_s = 0.0;                       // [s] wall time; 0: until stopped
+  std::chrono::milliseconds commit_period{100};  // longest time a received sample waits for its transaction
+  std::size_t commit_max = 20000;                // most samples in one transaction
+  std::string command;                           // stored in metadata
+};
+
+// `log`: one line per subscribed topic and per gap (nullptr: quiet). Throws std::runtime_error on a store or
+// DDS failure.
+introspect::RecordSummary record(const RecorderOptions& options, const std::function<bool()>& stop_requested,
+                                 std::ostream* log);
+
+// The summary of an existing recording (softloop-record info).
+introspect::RecordSummary summarize(const std::string& file);
+
+bool topic_matches(const std::vector<std::string>& filters, const std::string& topic);
+
+}  // namespace softloop::record
