@@ -198,6 +198,10 @@ class DdsTransport final : public cosim::Transport {
     const auto i = static_cast<std::size_t>(t);
     if (topics_[i]) return topics_[i];
     fdds::TypeSupport type = make_type(t);
+    // The TypeObject stays announced (softloop-topic and softloop-record decode from it); the XTypes 1.3
+    // TypeInformation does not: Cyclone DDS 0.10 rejects endpoints that carry Fast DDS 2.9's, and nothing of
+    // softloop uses it (README "Introspection and recording", interoperability).
+    type->auto_fill_type_information(false);
     if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("cannot register the DDS type of " + name_of(t));
     }

@@ -16,6 +16,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/types/DynamicType.h>
 #include <fastrtps/types/TypeObjectFactory.h>
 
 #include "introspect/raw_type.hpp"
@@ -243,9 +244,11 @@ std::optional<Subscription> Observer::subscribe(const std::string& topic, OnSamp
   rq.reliability().kind = s.qos.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   rq.durability().kind = s.qos.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
   rq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  rq.resource_limits().max_samples = 100000;
-  rq.resource_limits().max_instances = 1000;
-  rq.resource_limits().max_samples_per_instance = 100000;
+  // keep-all: a writer blocks (reliable) rather than lose a sample this reader has not taken yet; room for
+  // 64 instances (robots, participants) of 4096 untaken samples each
+  rq.resource_limits().max_instances = 64;
+  rq.resource_limits().max_samples_per_instance = 4096;
+  rq.resource_limits().max_samples = 64 * 4096;
   rq.resource_limits().allocated_samples = 256;
   rq.data_sharing().off();
   reader->reader = reader->subscriber->create_datareader(dds_topic, rq, reader.get(), fdds::StatusMask::all());

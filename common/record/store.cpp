@@ -211,10 +211,15 @@ std::vector<GapRow> Store::gaps() const {
 }
 
 void Store::for_each(std::int64_t topic_id, const std::function<void(const MessageRow&)>& f) const {
+  for_each(std::vector<std::int64_t>{topic_id}, f);
+}
+
+void Store::for_each(const std::vector<std::int64_t>& topic_ids, const std::function<void(const MessageRow&)>& f) const {
+  std::string in;
+  for (const auto id : topic_ids) in += (in.empty() ? "" : ",") + std::to_string(id);
   Statement s{prepare(
       "SELECT topic_id, robot_id, writer_guid, sequence_number, source_timestamp, reception_timestamp, sim_time, data "
-      "FROM messages WHERE topic_id = ? ORDER BY id")};
-  sqlite3_bind_int64(s.s, 1, topic_id);
+      "FROM messages WHERE topic_id IN (" + in + ") ORDER BY id")};
   MessageRow m;
   int rc = SQLITE_ROW;
   while ((rc = sqlite3_step(s.s)) == SQLITE_ROW) {

@@ -83,6 +83,8 @@ class Store {
   std::vector<GapRow> gaps() const;
   // Every message of `topic_id` in recording order.
   void for_each(std::int64_t topic_id, const std::function<void(const MessageRow&)>& f) const;
+  // Every message of the topics `topic_ids` in recording order (all topics interleaved as received).
+  void for_each(const std::vector<std::int64_t>& topic_ids, const std::function<void(const MessageRow&)>& f) const;
 
  private:
   void exec(const std::string& sql) const;

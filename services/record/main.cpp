@@ -7,7 +7,6 @@
 #include <iostream>
 
 #include <CLI/CLI.hpp>
-#include <dds/softloopTypeObject.h>
 #include <google/protobuf/util/json_util.h>
 
 #include "app/logging.hpp"
@@ -16,6 +15,10 @@
 #include "record/export.hpp"
 #include "record/recorder.hpp"
 #include "record/store.hpp"
+
+// From the generated <dds/softloopTypeObject.h>, which is not included: it says `using namespace
+// eprosima::fastrtps::types`, whose operator== templates make Protobuf's headers ambiguous.
+void registersoftloopTypes();
 
 using namespace softloop;
 

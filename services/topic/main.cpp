@@ -15,7 +15,6 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
-#include <dds/softloopTypeObject.h>
 #include <google/protobuf/util/json_util.h>
 #include <spdlog/spdlog.h>
 
@@ -25,6 +24,10 @@
 #include "introspect/sample_decoder.hpp"
 #include "introspect/stats.hpp"
 #include "introspect/type_description.hpp"
+
+// From the generated <dds/softloopTypeObject.h>, which is not included: it says `using namespace
+// eprosima::fastrtps::types`, whose operator== templates make Protobuf's headers ambiguous.
+void registersoftloopTypes();
 
 using namespace softloop;
 using namespace softloop::introspect;

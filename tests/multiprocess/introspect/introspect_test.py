@@ -81,7 +81,7 @@ def case_list_info():
     r = run([TOPIC_BIN, "info", "probe/Reading", "--domain", str(DOMAIN), "--duration", "3"])
     print(r.stdout)
     for line in ("struct probe::Reading {", "@key string<16> sensor;", "uint64 index;", "float64 value;", "float32 gain;",
-                 "float64 vector[3];", "sequence<int32, 8> history;", "boolean ok;", "string label;",
+                 "float64 vector[3];", "sequence<int32, 8> history;", "boolean ok;", "string<255> label;",
                  "reader QoS: RELIABLE VOLATILE KEEP_ALL", "RELIABLE VOLATILE keyed"):
         check(line in r.stdout, "info prints %r" % line)
     check(last_json(r.stdout)["type_name"] == "probe::Reading", "info summary names the type")

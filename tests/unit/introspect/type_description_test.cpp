@@ -4,14 +4,18 @@
 #include "introspect/type_description.hpp"
 
 #include <cstring>
+#include <sstream>
 
 #include <dds/softloop.h>
 #include <dds/softloopPubSubTypes.h>
-#include <dds/softloopTypeObject.h>
 #include <fastrtps/types/TypeObjectFactory.h>
 #include <gtest/gtest.h>
 
 #include "introspect/sample_decoder.hpp"
+
+// From the generated <dds/softloopTypeObject.h>, which is not included: it says `using namespace
+// eprosima::fastrtps::types`, whose operator== templates make Protobuf's headers ambiguous.
+void registersoftloopTypes();
 
 namespace softloop::introspect {
 namespace {
@@ -76,7 +80,14 @@ TEST(TypeDescription, RebuiltFromJsonDecodesTheGeneratedBytesExactly) {
   EXPECT_EQ(field(out, "seq"), "42");
   EXPECT_EQ(field(out, "sim_time_ns"), "-1234567890123");
   EXPECT_EQ(std::stod(field(out, "tip_position[0]")), 1.0 / 7.0);  // 17 digits round-trip
-  EXPECT_EQ(field(out, "q"), "0.10000000000000001 0.33333333333333331 -1.9999999999999999e-308");
+  // a sequence in one field, its elements space separated, each printed so that it parses back to itself
+  std::istringstream q(field(out, "q"));
+  double q0 = 0, q1 = 0, q2 = 0;
+  q >> q0 >> q1 >> q2;
+  EXPECT_EQ(q0, 0.1);
+  EXPECT_EQ(q1, 1.0 / 3.0);
+  EXPECT_EQ(q2, -2e-308);  // subnormal
+  EXPECT_EQ(field(out, "q").substr(0, 20), "0.10000000000000001 ");
   EXPECT_EQ(field(out, "q_dot"), "");
   EXPECT_EQ(field(out, "tension"), "3 0.5");
   EXPECT_EQ(field(out, "solver_status"), "SOLVER_NON_FINITE");
@@ -92,8 +103,10 @@ TEST(TypeDescription, RebuiltFromJsonDecodesTheGeneratedBytesExactly) {
 
 TEST(TypeDescription, NestedStructsAndSequencesOfStructs) {
   const auto d = discovered("softloop::msg::Clock");
-  EXPECT_NE(to_idl(d).find("sequence<softloop::msg::RosterEntry, 16> roster;"), std::string::npos) << to_idl(d);
-  EXPECT_NE(to_idl(d).find("struct softloop::msg::RosterEntry {"), std::string::npos);
+  // Fast DDS names a nested type by its unqualified name in the DynamicType it builds from a TypeObject
+  EXPECT_NE(to_idl(d).find("sequence<RosterEntry, 16> roster;"), std::string::npos) << to_idl(d);
+  EXPECT_NE(to_idl(d).find("struct RosterEntry {\n  string<32> name;\n  int16 stage;\n  uint64 counts[5];\n};"),
+            std::string::npos);
   msg::Clock c;
   c.robot_id("a");
   msg::RosterEntry e;

@@ -7,7 +7,6 @@
 
 #include <dds/softloop.h>
 #include <dds/softloopPubSubTypes.h>
-#include <dds/softloopTypeObject.h>
 #include <fastrtps/types/TypeObjectFactory.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -16,6 +15,10 @@
 #include "introspect/type_description.hpp"
 #include "record/export.hpp"
 #include "record/recorder.hpp"
+
+// From the generated <dds/softloopTypeObject.h>, which is not included: it says `using namespace
+// eprosima::fastrtps::types`, whose operator== templates make Protobuf's headers ambiguous.
+void registersoftloopTypes();
 
 namespace softloop::record {
 namespace {
