@@ -55,7 +55,7 @@ Durability durability_of(fdds::DurabilityQosPolicyKind k) {
 struct Observer::Impl : fdds::DomainParticipantListener {
   struct Reader : fdds::DataReaderListener {
     Reader(Impl& owner, std::string topic, OnSample on_sample)
-        : owner(owner), topic(std::move(topic)), on_sample(std::move(on_sample)) {}
+        : owner(owner), topic(std::make_shared<const std::string>(std::move(topic))), on_sample(std::move(on_sample)) {}
     void on_data_available(fdds::DataReader* reader) override {
       RawSample sample;
       fdds::SampleInfo info;
@@ -64,7 +64,12 @@ struct Observer::Impl : fdds::DomainParticipantListener {
         Received r;
         r.topic = topic;
         r.bytes = std::move(sample.bytes);
-        r.writer_guid = text(info.sample_identity.writer_guid());
+        const rtps::GUID_t& g = info.sample_identity.writer_guid();
+        if (g != last_guid) {  // formatting a GUID costs more than the rest of a sample; writers rarely alternate
+          last_guid = g;
+          last_guid_text = std::make_shared<const std::string>(text(g));
+        }
+        r.writer_guid = last_guid_text;
         r.sequence = static_cast<std::int64_t>(info.sample_identity.sequence_number().to64long());
         r.source_ns = to_ns(info.source_timestamp.seconds(), info.source_timestamp.nanosec());
         r.reception_ns = to_ns(info.reception_timestamp.seconds(), info.reception_timestamp.nanosec());
@@ -79,7 +84,9 @@ struct Observer::Impl : fdds::DomainParticipantListener {
       owner.matched += s.current_count_change;
     }
     Impl& owner;
-    std::string topic;
+    rtps::GUID_t last_guid;
+    std::shared_ptr<const std::string> last_guid_text;
+    std::shared_ptr<const std::string> topic;
     OnSample on_sample;
     fdds::Subscriber* subscriber = nullptr;
     fdds::DataReader* reader = nullptr;

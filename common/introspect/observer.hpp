@@ -33,9 +33,10 @@ struct Endpoint {
 };
 
 struct Received {
-  std::string topic;
+  // topic and writer GUID are shared between the samples of a reader (no copy of the text per sample)
+  std::shared_ptr<const std::string> topic;
   std::vector<std::uint8_t> bytes;     // serialized payload, encapsulation header included
-  std::string writer_guid;
+  std::shared_ptr<const std::string> writer_guid;
   std::int64_t sequence = 0;           // [-] the writer's RTPS sequence number, from 1
   std::int64_t source_ns = 0;          // [ns] source timestamp (writer's clock, Unix epoch)
   std::int64_t reception_ns = 0;       // [ns] reception timestamp (this host)

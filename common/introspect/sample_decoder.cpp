@@ -41,6 +41,8 @@ bool SampleDecoder::deserialize(const std::vector<std::uint8_t>& bytes) {
   std::memcpy(p.data, bytes.data(), bytes.size());
   p.length = static_cast<std::uint32_t>(bytes.size());
   p.pos = 0;
+  // A reused DynamicData keeps the elements of a longer sequence from the previous sample: clear it first.
+  impl_->data->clear_all_values();
   try {
     return bytes.size() >= 4 && impl_->pubsub.deserialize(&p, impl_->data.get());
   } catch (...) {  // Fast CDR throws NotEnoughMemoryException on truncated data

@@ -60,18 +60,18 @@ introspect::RecordSummary record(const RecorderOptions& o, const std::function<b
     }
     if (!batch.empty()) store.begin();
     for (auto& r : batch) {
-      Topic& t = topics.at(r.topic);
+      Topic& t = topics.at(*r.topic);
       MessageRow m;
       m.topic_id = t.id;
       t.decoder->index(r.bytes, m.robot_id, m.sim_time);
-      m.writer_guid = std::move(r.writer_guid);
+      m.writer_guid = *r.writer_guid;
       m.sequence_number = r.sequence;
       m.source_timestamp = r.source_ns;
       m.reception_timestamp = r.reception_ns;
       m.data = std::move(r.bytes);
       if (const auto gap = gaps.observe(m.writer_guid, m.sequence_number)) {
         store.add(GapRow{t.id, gap->writer_guid, gap->first_missing, gap->last_missing, m.reception_timestamp});
-        if (log) *log << "gap: " << r.topic << " writer " << gap->writer_guid << " lost " << gap->count()
+        if (log) *log << "gap: " << *r.topic << " writer " << gap->writer_guid << " lost " << gap->count()
                       << " samples (sequence numbers " << gap->first_missing << ".." << gap->last_missing << ")" << std::endl;
       }
       store.add(m);

@@ -239,7 +239,7 @@ int listen(Observer& obs, const std::string& verb, const Options& o, TopicSummar
         try {
           d = decoder.decode(r.bytes);
         } catch (const std::exception& e) {
-          std::fprintf(stderr, "softloop-topic: undecodable sample from %s: %s\n", r.writer_guid.c_str(), e.what());
+          std::fprintf(stderr, "softloop-topic: undecodable sample from %s: %s\n", r.writer_guid->c_str(), e.what());
           continue;
         }
         if (!o.robot_id.empty()) {
@@ -274,7 +274,7 @@ int listen(Observer& obs, const std::string& verb, const Options& o, TopicSummar
           for (std::size_t i = 0; i < d->fields.size(); ++i) row += (i ? "," : "") + csv_cell(d->fields[i].text);
           std::printf("%s\n", row.c_str());
         } else {
-          std::printf("--- %s writer %s seq %lld\n", topic.c_str(), r.writer_guid.c_str(), static_cast<long long>(r.sequence));
+          std::printf("--- %s writer %s seq %lld\n", topic.c_str(), r.writer_guid->c_str(), static_cast<long long>(r.sequence));
           for (const auto& f : d->fields) std::printf("%s: %s\n", f.name.c_str(), f.text.c_str());
         }
       }

@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   if (lossy) {
     auto fc = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
     fc->name = kSlow;
-    fc->max_bytes_per_period = 1;  // at most one sample per period
+    fc->max_bytes_per_period = 300;  // one sample (~230 B on the wire) per period, not two
     fc->period_ms = 50;
     pq.flow_controllers().push_back(fc);
   }

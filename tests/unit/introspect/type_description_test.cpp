@@ -101,6 +101,21 @@ TEST(TypeDescription, RebuiltFromJsonDecodesTheGeneratedBytesExactly) {
   EXPECT_EQ(sim, -1234567890123LL);
 }
 
+TEST(TypeDescription, ASampleAfterALongerOneKeepsNothingOfIt) {
+  SampleDecoder decoder(discovered("softloop::msg::TendonCommand"));
+  msg::TendonCommand c;
+  c.tension({1.0, 2.0, 3.0, 4.0});
+  c.source("controller");
+  EXPECT_EQ(field(decoder.decode(serialize<msg::TendonCommandPubSubType>(c)), "tension"), "1 2 3 4");
+  c.tension({5.0});
+  c.source("cmd");
+  const auto out = decoder.decode(serialize<msg::TendonCommandPubSubType>(c));
+  EXPECT_EQ(field(out, "tension"), "5");
+  EXPECT_EQ(field(out, "source"), "cmd");
+  c.tension({});
+  EXPECT_EQ(field(decoder.decode(serialize<msg::TendonCommandPubSubType>(c)), "tension"), "");
+}
+
 TEST(TypeDescription, NestedStructsAndSequencesOfStructs) {
   const auto d = discovered("softloop::msg::Clock");
   // Fast DDS names a nested type by its unqualified name in the DynamicType it builds from a TypeObject
