@@ -177,12 +177,12 @@ Observer::~Observer() { close(); }
 
 void Observer::close() {
   if (!impl_->participant) return;
+  std::vector<fdds::DataReader*> readers;
   {
     std::lock_guard lock(impl_->mutex);
-    for (auto& r : impl_->readers) {
-      if (r->reader) r->reader->set_listener(nullptr);
-    }
+    for (auto& r : impl_->readers) readers.push_back(r->reader);
   }
+  for (auto* r : readers) r->set_listener(nullptr);
   impl_->participant->set_listener(nullptr);
   impl_->participant->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
@@ -214,32 +214,41 @@ t::DynamicType_ptr Observer::dynamic_type(const std::string& type_name) const {
 }
 
 std::optional<Subscription> Observer::subscribe(const std::string& topic, OnSample on_sample) {
-  std::lock_guard lock(impl_->mutex);
-  std::vector<WriterQos> writers;
-  const Endpoint* first = nullptr;
-  for (const auto& [g, e] : impl_->endpoints) {
-    if (!e.writer || e.topic != topic) continue;
-    writers.push_back(e.qos);
-    if (!first) first = &e;
+  // What discovery knows, under the lock; the entities are created without it: Fast DDS calls the discovery
+  // listener (which takes the lock) with its own discovery mutex held, and creating a reader takes that mutex.
+  std::optional<Subscription> found;
+  Endpoint first;
+  t::DynamicType_ptr dynamic;
+  {
+    std::lock_guard lock(impl_->mutex);
+    std::vector<WriterQos> writers;
+    bool any = false;
+    for (const auto& [g, e] : impl_->endpoints) {
+      if (!e.writer || e.topic != topic) continue;
+      writers.push_back(e.qos);
+      if (!any) first = e;
+      any = true;
+    }
+    if (!any) return std::nullopt;
+    const auto type = impl_->types.find(first.type_name);
+    if (type == impl_->types.end()) {
+      const auto err = impl_->type_errors.find(first.type_name);
+      if (err != impl_->type_errors.end()) throw std::runtime_error("topic " + topic + ": " + err->second);
+      return std::nullopt;
+    }
+    found = Subscription{topic, first.type_name, type->second, choose_reader_qos(writers)};
+    dynamic = impl_->dynamic_types[first.type_name];
   }
-  if (!first) return std::nullopt;
-  const auto type = impl_->types.find(first->type_name);
-  if (type == impl_->types.end()) {
-    const auto err = impl_->type_errors.find(first->type_name);
-    if (err != impl_->type_errors.end()) throw std::runtime_error("topic " + topic + ": " + err->second);
-    return std::nullopt;
-  }
-  Subscription s{topic, first->type_name, type->second, choose_reader_qos(writers)};
+  const Subscription& s = *found;
 
   fdds::DomainParticipant* p = impl_->participant;
-  fdds::Topic*& dds_topic = impl_->topics[topic];
+  fdds::Topic*& dds_topic = impl_->topics[topic];  // only this thread touches topics
   if (!dds_topic) {
-    fdds::TypeSupport ts(new RawType(first->type_name, first->keyed, first->max_serialized,
-                                     impl_->dynamic_types[first->type_name]));
+    fdds::TypeSupport ts(new RawType(first.type_name, first.keyed, first.max_serialized, dynamic));
     if (ts.register_type(p) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error("topic " + topic + ": cannot register type " + first->type_name);
+      throw std::runtime_error("topic " + topic + ": cannot register type " + first.type_name);
     }
-    dds_topic = p->create_topic(topic, first->type_name, fdds::TOPIC_QOS_DEFAULT);
+    dds_topic = p->create_topic(topic, first.type_name, fdds::TOPIC_QOS_DEFAULT);
     if (!dds_topic) throw std::runtime_error("cannot create the DDS topic " + topic);
   }
   fdds::SubscriberQos sq = fdds::SUBSCRIBER_QOS_DEFAULT;
@@ -260,8 +269,9 @@ std::optional<Subscription> Observer::subscribe(const std::string& topic, OnSamp
   rq.data_sharing().off();
   reader->reader = reader->subscriber->create_datareader(dds_topic, rq, reader.get(), fdds::StatusMask::all());
   if (!reader->reader) throw std::runtime_error("topic " + topic + ": cannot create a DataReader (" + s.qos.text() + ")");
+  std::lock_guard lock(impl_->mutex);
   impl_->readers.push_back(std::move(reader));
-  return s;
+  return found;
 }
 
 std::uint64_t Observer::incompatible_qos() const { return impl_->incompatible.load(); }

@@ -67,7 +67,9 @@ void StateCheck::check(const cosim::RobotState& state) {
     ++missing_;
     return;
   }
-  const auto bytes = serialize(state);
+  auto bytes = serialize(state);
+  // A DataWriter pads the serialized sample with zeros to a multiple of 4 bytes (what the recording holds)
+  bytes.resize((bytes.size() + 3) / 4 * 4, 0);
   if (bytes == it->second) {
     ++identical_;
     return;
@@ -77,7 +79,8 @@ void StateCheck::check(const cosim::RobotState& state) {
     std::size_t i = 0;
     while (i < bytes.size() && i < it->second.size() && bytes[i] == it->second[i]) ++i;
     first_difference_ = "RobotState seq " + std::to_string(state.seq) + " (t = " + std::to_string(state.sim_time_ns) +
-                        " ns) differs from the recording at byte " + std::to_string(i);
+                        " ns) differs from the recording at byte " + std::to_string(i) + " (sizes " +
+                        std::to_string(bytes.size()) + " and " + std::to_string(it->second.size()) + ")";
   }
 }
 

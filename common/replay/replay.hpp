@@ -22,7 +22,8 @@ namespace softloop::replay {
 // does not decode.
 std::vector<cosim::TendonCommand> recorded_commands(const record::Store& store, const std::string& robot_id);
 
-// The serialized bytes of the generated msg::RobotState for `state` (what the physics' writer sends).
+// The serialized bytes of the generated msg::RobotState for `state` (what the physics' writer sends, before
+// the writer's zero padding to a multiple of 4 bytes).
 std::vector<std::uint8_t> serialize(const cosim::RobotState& state);
 
 class StateCheck {

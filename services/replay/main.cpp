@@ -34,7 +34,7 @@ namespace fdds = eprosima::fastdds::dds;
 
 namespace {
 
-int lockstep(const record::Store& store, dds::ServiceOptions service, const std::string& name) {
+int lockstep(const record::Store& store, softloop::dds::ServiceOptions service, const std::string& name) {
   const auto commands = replay::recorded_commands(store, service.robot_id);
   replay::StateCheck check(store, service.robot_id);
   cosim::ParticipantOptions p;
@@ -45,7 +45,7 @@ int lockstep(const record::Store& store, dds::ServiceOptions service, const std:
   p.outputs = {cosim::DataTopic::tendon_command};
   p.timeout = std::chrono::milliseconds(static_cast<long>(service.timeout_s * 1000));
   service.domain.participant_name = "softloop-replay";
-  cosim::LockstepParticipant participant(dds::make_transport(service.domain), p);
+  cosim::LockstepParticipant participant(softloop::dds::make_transport(service.domain), p);
   spdlog::info("{}: {} commands and {} states of {} to replay on domain {}", store.path(), commands.size(),
                check.recorded(), service.robot_id, service.domain.domain_id);
   std::size_t next = 0;
@@ -139,11 +139,11 @@ int real_time(const record::Store& store, int domain, const std::vector<std::str
 int main(int argc, char** argv) {
   CLI::App cli{"softloop-replay: replay a softloop-record file in lockstep (bit-for-bit) or in real time"};
   std::string log_level = "info", file, name = "replay";
-  dds::ServiceOptions service;
+  softloop::dds::ServiceOptions service;
   std::vector<std::string> topics;
   double rate = 1.0, wait_s = 5.0;
   app::add_log_level_option(cli, log_level);
-  dds::add_service_options(cli, service);
+  softloop::dds::add_service_options(cli, service);
   cli.add_option("file", file, "recording (softloop-record --out)")->required()->check(CLI::ExistingFile);
   cli.add_option("--name", name, "lockstep participant name (physics --participants lists it)")->capture_default_str();
   auto* t = cli.add_option("--topics", topics, "real time: replay these topics")->delimiter(',');

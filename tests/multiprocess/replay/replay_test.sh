@@ -35,11 +35,27 @@ assert s["messages"]["softloop/TendonCommand"] == "4", s
 assert s["gaps"] == "0", s
 PY
 
-# 2. replay into a fresh physics: every state identical
+# 2. replay into a fresh physics, recorded too: every state identical, in replay's check and on the wire
+"$bin/softloop-record" --domain "$d2" --out "$tmp/replayed.db" --topics RobotState > "$tmp/record2.json" 2> "$tmp/record2.log" & rec=$!; pids+=($rec)
 "$bin/softloop-physics" --domain "$d2" "${physics_args[@]}" --participants replay > "$tmp/physics2.log" 2>&1 & ph=$!; pids+=($ph)
+for i in $(seq 100); do grep -q "recording softloop/RobotState" "$tmp/record2.log" && break; sleep 0.05; done
 "$bin/softloop-replay" "$tmp/run.db" --domain "$d2" --log-level warn > "$tmp/replay.json" 2> "$tmp/replay.log" || { cat "$tmp/replay.log" "$tmp/replay.json"; exit 1; }
 wait "$ph"
+sleep 1
+kill -INT "$rec"; wait "$rec"
 cat "$tmp/replay.json"
+python3 - "$tmp/run.db" "$tmp/replayed.db" <<'PY'
+import sqlite3, sys
+def states(f):
+    con = sqlite3.connect(f)
+    return [r[0] for r in con.execute(
+        "SELECT m.data FROM messages m JOIN topics t ON t.id = m.topic_id WHERE t.name = 'softloop/RobotState' ORDER BY m.sim_time")]
+a, b = states(sys.argv[1]), states(sys.argv[2])
+assert len(a) == 200 and len(b) == 200, (len(a), len(b))
+same = sum(x == y for x, y in zip(a, b))
+print("wire bytes of the 200 RobotStates identical in both recordings: %d" % same)
+assert same == 200
+PY
 grep -q '"commands_published":4,"commands_recorded":4,"states_recorded":200,"states_identical":200,"states_different":0,"states_not_recorded":0,"reproduced":true' "$tmp/replay.json"
 
 # 3. the same commands on a stiffer arm: the states differ, and replay says so (exit 1)
