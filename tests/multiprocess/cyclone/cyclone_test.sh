@@ -15,12 +15,10 @@ cleanup() {
   rm -rf "$tmp"
 }
 trap cleanup EXIT
-# Cyclone on the loopback interface, with multicast (lo has no MULTICAST flag; Fast DDS multicasts there anyway)
-cat > "$tmp/cyclone.xml" <<XML
-<CycloneDDS><Domain id="any"><General><Interfaces><NetworkInterface name="lo" multicast="true"/></Interfaces></General>
-<Discovery><Peers><Peer address="127.0.0.1"/></Peers></Discovery></Domain></CycloneDDS>
-XML
-export CYCLONEDDS_URI="file://$tmp/cyclone.xml"
+# Cyclone's default configuration: it picks the host's network interface, where Fast DDS announces its unicast
+# locators (Fast DDS leaves loopback out of its announcements when the host has another interface, so a Cyclone
+# restricted to lo discards every Fast DDS participant: "no unicast address").
+unset CYCLONEDDS_URI
 
 "$reader" "$domain" 150 25 > "$tmp/cyclone.txt" 2> "$tmp/cyclone.err" & rpid=$!; pids+=($rpid)
 "$bin/softloop-physics" --domain "$domain" --model "$src/deploy/configs/octopus-1section.pbtxt" --participants sensing \
