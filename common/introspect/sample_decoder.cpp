@@ -57,8 +57,75 @@ DecodedSample SampleDecoder::decode(const std::vector<std::uint8_t>& bytes) {
   return introspect::decode(type_, *impl_->data);
 }
 
+namespace {
+
+std::size_t primitive_size(const std::string& kind) {
+  if (kind == "boolean" || kind == "octet" || kind == "char8") return 1;
+  if (kind == "int16" || kind == "uint16") return 2;
+  if (kind == "int32" || kind == "uint32" || kind == "float32" || kind == "enum") return 4;
+  if (kind == "int64" || kind == "uint64" || kind == "float64") return 8;
+  return 0;
+}
+
+// Reads robot_id and the simulation time straight from the CDR bytes when they lie in the struct's leading run
+// of primitive and string members (softloop's messages all start so): plain CDR, each primitive aligned to its
+// size from the start of the body (after the 4-byte encapsulation header), a string as a uint32 length (NUL
+// included) and its characters. Returns false when it cannot (the caller then deserializes the whole sample).
+bool read_prefix(const TypeDescription& type, const std::vector<std::uint8_t>& bytes, std::string& robot_id,
+                 std::optional<std::int64_t>& sim_time_ns, std::optional<std::uint32_t> robot_member,
+                 std::optional<std::uint32_t> time_member) {
+  bool want_robot = robot_member.has_value(), want_time = time_member.has_value();
+  if (bytes.size() < 4 || bytes[0] != 0 || (bytes[1] != 0 && bytes[1] != 1)) return false;
+  const bool little = bytes[1] == 1;
+  const std::uint8_t* body = bytes.data() + 4;
+  const std::size_t n = bytes.size() - 4;
+  auto read = [&](std::size_t off, std::size_t size) {
+    std::uint64_t v = 0;
+    for (std::size_t i = 0; i < size; ++i) {
+      const std::uint64_t b = body[off + (little ? i : size - 1 - i)];
+      v |= b << (8 * i);
+    }
+    return v;
+  };
+  std::size_t off = 0;
+  for (const auto& m : type.members()) {
+    if (!want_robot && !want_time) return true;
+    const std::string& k = m.type().kind();
+    if (k == "string") {
+      off = (off + 3) / 4 * 4;
+      if (off + 4 > n) return false;
+      const auto len = static_cast<std::size_t>(read(off, 4));
+      off += 4;
+      if (len == 0 || off + len > n) return false;
+      if (want_robot && m.id() == *robot_member) {
+        robot_id.assign(reinterpret_cast<const char*>(body + off), len - 1);
+        want_robot = false;
+      }
+      off += len;
+      continue;
+    }
+    const std::size_t size = primitive_size(k);
+    if (size == 0) return false;
+    off = (off + size - 1) / size * size;
+    if (off + size > n) return false;
+    if (want_time && m.id() == *time_member) {
+      sim_time_ns = static_cast<std::int64_t>(read(off, 8));
+      want_time = false;
+    }
+    off += size;
+  }
+  return !want_robot && !want_time;
+}
+
+}  // namespace
+
 bool SampleDecoder::index(const std::vector<std::uint8_t>& bytes, std::string& robot_id,
                           std::optional<std::int64_t>& sim_time_ns) {
+  robot_id.clear();
+  sim_time_ns.reset();
+  if (read_prefix(type_, bytes, robot_id, sim_time_ns, impl_->robot_id, impl_->sim_time)) {
+    return true;
+  }
   robot_id.clear();
   sim_time_ns.reset();
   if (!deserialize(bytes)) return false;

@@ -24,6 +24,9 @@ std::string PhaseFiles::report(const std::string& d, const std::string& p) {
 }
 std::string PhaseFiles::log(const std::string& d, const std::string& p) { return (fs::path(d) / (p + ".log")).string(); }
 std::string PhaseFiles::progress(const std::string& d) { return (fs::path(d) / "progress").string(); }
+std::string PhaseFiles::recording(const std::string& d) { return (fs::path(d) / "recording.db").string(); }
+
+bool records(const Scenario& s) { return !s.has_record() || s.record(); }
 
 std::uint64_t process_seed(std::uint64_t scenario_seed, const std::string& process) {
   // FNV-1a of the name, mixed with the scenario seed: independent streams per process.
@@ -62,6 +65,7 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
     out.push_back({name, std::move(argv), PhaseFiles::log(ctx.phase_dir, name)});
   };
 
+
   {  // physics: the clock master; waits for every other process of the phase
     const Physics& o = p.physics();
     std::vector<std::string> a{program(o.launch(), ctx, "physics")};
@@ -70,7 +74,8 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
     for (std::size_t i = 1; i < names.size(); ++i) participants += (i > 1 ? "," : "") + names[i];
     a.insert(a.end(), {"--model", o.has_model_file() ? o.model_file() : s.robot_model(), "--dynamics", o.dynamics(), "--state-rate", num(o.rate_hz()),
                        "--step", num(t.macro_step_s()), "--duration", num(phase_duration_s(s, phase)),
-                       "--participants", participants, "--out", PhaseFiles::robot_state_csv(ctx.phase_dir)});
+                       "--participants", participants, "--out", PhaseFiles::robot_state_csv(ctx.phase_dir),
+                       "--report", PhaseFiles::report(ctx.phase_dir, "physics")});
     if (t.mode() == REAL_TIME) a.insert(a.end(), {"--real-time", num(t.real_time_factor())});
     finish(a, o.launch());
     spec("physics", a);
@@ -81,7 +86,8 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
     common(a, s, o.launch(), ctx);
     a.insert(a.end(), {"--rate", num(o.rate_hz()), "--latency", num(o.latency_s()), "--jitter", num(o.jitter_s()),
                        "--noise-sigma", num(o.noise_sigma_m()), "--drop", num(o.drop_probability()), "--seed",
-                       std::to_string(process_seed(s.seed(), "sensing"))});
+                       std::to_string(process_seed(s.seed(), "sensing")), "--report",
+                       PhaseFiles::report(ctx.phase_dir, "sensing")});
     finish(a, o.launch());
     spec("sensing", a);
   }
@@ -138,6 +144,10 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
                        PhaseFiles::report(ctx.phase_dir, "controller")});
     finish(b, c.launch());
     spec("controller", b);
+  }
+  if (records(s)) {  // every topic of the phase; stopped with SIGTERM when the phase ends (it commits and exits 0)
+    spec("recorder", {(fs::path(ctx.bin_dir) / "softloop-record").string(), "--domain", std::to_string(ctx.domain),
+                      "--log-level", "warn", "--out", PhaseFiles::recording(ctx.phase_dir)});
   }
   return out;
 }

@@ -36,13 +36,19 @@ struct PhaseFiles {
   static std::string report(const std::string& phase_dir, const std::string& process);  // ProcessReport JSON
   static std::string log(const std::string& phase_dir, const std::string& process);
   static std::string progress(const std::string& phase_dir);  // "sim_time_s" written by planner / trainer
+  static std::string recording(const std::string& phase_dir);  // recorder: every sample of the phase (SQLite)
 };
 
 // Per-process seeds, derived from the scenario's: the same in every phase, so TRACK phases share their paths.
 std::uint64_t process_seed(std::uint64_t scenario_seed, const std::string& process);
 
+// The phase's processes: physics first, then the others, last the recorder when the scenario records
+// (Scenario.record, default true; softloop-run starts it first, so that it is subscribed before the others publish).
 std::vector<ProcessSpec> phase_commands(const scenario::Scenario& s, const scenario::Phase& phase,
                                         const PhaseContext& ctx);
+
+// Scenario.record with its default (true).
+bool records(const scenario::Scenario& s);
 
 // argv as one shell-quoted line.
 std::string command_line(const std::vector<std::string>& argv);

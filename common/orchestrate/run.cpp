@@ -49,7 +49,7 @@ struct PhaseResult {
   std::vector<ProcessStatus> processes;
   std::map<std::string, std::string> reports;  // process -> ProcessReport JSON
   std::optional<TrackingError> tracking;
-  std::string models_dir, dataset_file, tracking_csv;
+  std::string models_dir, dataset_file, tracking_csv, recording;
   std::vector<std::string> leftover_processes, leftover_shm;
 };
 
@@ -91,7 +91,13 @@ PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const Ph
   ProcessGroup group;
   std::vector<ProcessSpec> specs = phase_commands(s, phase, ctx);
   try {
-    for (const auto& spec : specs) group.start(spec);
+    // the recorder first: subscribed before anything is published
+    for (const auto& spec : specs) {
+      if (spec.name == "recorder") group.start(spec);
+    }
+    for (const auto& spec : specs) {
+      if (spec.name != "recorder") group.start(spec);
+    }
   } catch (const std::exception& e) {
     r.error = "phase " + phase.name() + ": " + e.what();
   }
@@ -160,6 +166,7 @@ PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const Ph
               std::to_string(r.leftover_shm.size() - 1) + " more)";
   }
 
+  if (records(s) && fs::exists(PhaseFiles::recording(ctx.phase_dir))) r.recording = PhaseFiles::recording(ctx.phase_dir);
   for (const auto& spec : specs) {
     const std::string report = read_file(PhaseFiles::report(ctx.phase_dir, spec.name));
     if (!report.empty()) r.reports[spec.name] = report;
@@ -220,6 +227,7 @@ run_summary::PhaseSummary phase_summary(const PhaseResult& r) {
       ps.clear_report();
     }
   }
+  if (!r.recording.empty()) p.set_recording(r.recording);
   for (const auto& l : r.leftover_processes) p.add_leftover_processes(l);
   for (const auto& l : r.leftover_shm) p.add_leftover_shm(l);
   return p;

@@ -9,6 +9,7 @@
 
 #include "app/atomic_file.hpp"
 #include "app/logging.hpp"
+#include "app/report.hpp"
 #include "app/shutdown.hpp"
 #include "cosim/clock_master.hpp"
 #include "dds/cli.hpp"
@@ -22,7 +23,7 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   dds::ServiceOptions service;
   cosim::MasterOptions m;
-  std::string model_path, out_path, participants;
+  std::string model_path, out_path, participants, report_path;
   sim::SolverOptions solver;
   double step_s = 0.01, duration_s = 0.0, real_time = 0.0;
   std::optional<double> rel_tol, abs_tol;
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
           {"stop", cosim::SolverFailurePolicy::stop}, {"reset", cosim::SolverFailurePolicy::reset}}))
       ->default_str("stop");
   cli.add_option("--out", out_path, "also write every published state to this CSV (t,x,y,z,qw,qx,qy,qz,T...,q...)");
+  cli.add_option("--report", report_path, "write the counters to this JSON file at exit");
   CLI11_PARSE(cli, argc, argv);
 
   try {
@@ -110,6 +112,14 @@ int main(int argc, char** argv) {
                  c.steps, c.states, c.commands_received, c.commands_rejected, c.commands_clamped, c.solver_failures,
                  c.deadline_misses, wall, c.loop_seconds, c.plant_seconds, c.wait_seconds);
     if (file && r.outcome != cosim::RunOutcome::failed) file->commit();
+    if (!report_path.empty()) {
+      auto n = [](std::uint64_t v) { return static_cast<std::int64_t>(v); };
+      app::write_report(report_path, "physics",
+                        {{"steps", n(c.steps)}, {"states_published", n(c.states)}, {"commands_received", n(c.commands_received)},
+                         {"commands_rejected", n(c.commands_rejected)}, {"commands_clamped", n(c.commands_clamped)},
+                         {"solver_failures", n(c.solver_failures)}, {"deadline_misses", n(c.deadline_misses)}},
+                        static_cast<double>(c.steps) * step_s);
+    }
     return cosim::exit_code(r);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "app/logging.hpp"
+#include "app/report.hpp"
 #include "app/shutdown.hpp"
 #include "cosim/participant.hpp"
 #include "dds/cli.hpp"
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   sensing::SensorOptions s;
   double latency_s = 0.0, jitter_s = 0.0;
   bool print = false;
+  std::string report_path;
   app::add_log_level_option(cli, log_level);
   dds::add_service_options(cli, service);
   cli.add_option("--name", p.name, "participant name (physics --participants lists it)")->capture_default_str();
@@ -34,6 +36,7 @@ int main(int argc, char** argv) {
   cli.add_option("--jitter", jitter_s, "[s] extra latency, uniform in [0, jitter]")->check(CLI::NonNegativeNumber)->capture_default_str();
   cli.add_option("--seed", s.seed, "noise, drop and jitter seed")->capture_default_str();
   cli.add_flag("--print", print, "print every published pose to stdout as CSV");
+  cli.add_option("--report", report_path, "write the counters to this JSON file at exit");
   CLI11_PARSE(cli, argc, argv);
 
   try {
@@ -53,10 +56,13 @@ int main(int argc, char** argv) {
                  jitter_s, s.seed);
     if (print) std::printf("sample_time_s,delivery_time_s,seq,x,y,z\n");
     std::vector<cosim::PoseMeasurement> due;
-    std::uint64_t published = 0;
+    std::uint64_t published = 0, states_received = 0;
+    cosim::SimTime last_t = 0;
     const auto result = participant.run(
         [&](const cosim::StepInputs& in, cosim::StepOutputs& out) {
           for (const auto& state : in.robot_states) sensor.on_state(state);
+          states_received += in.robot_states.size();
+          last_t = in.t;
           due.clear();
           sensor.advance_to(in.t, due);
           for (auto& m : due) {
@@ -73,6 +79,14 @@ int main(int argc, char** argv) {
         },
         [] { return app::stop_requested(); });
     spdlog::info("{} poses published, {} dropped, {} steps", published, sensor.dropped(), result.steps);
+    if (!report_path.empty()) {
+      app::write_report(report_path, "sensing",
+                        {{"steps", static_cast<std::int64_t>(result.steps)},
+                         {"states_received", static_cast<std::int64_t>(states_received)},
+                         {"poses_published", static_cast<std::int64_t>(published)},
+                         {"poses_dropped", static_cast<std::int64_t>(sensor.dropped())}},
+                        cosim::to_seconds(last_t));
+    }
     return cosim::exit_code(result);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

@@ -5,6 +5,7 @@
 //   controller of one sample per 50 ms, bursts of 5 writes; the samples replaced in its history before they
 //   were sent never reach any reader, so a recorder sees gaps in its sequence numbers.
 // Prints "published N" on stdout when done; SIGINT/SIGTERM stop it cleanly.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -83,6 +84,9 @@ int main(int argc, char** argv) {
   wq.durability().kind = durability == "volatile" ? fdds::VOLATILE_DURABILITY_QOS : fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   wq.history().depth = lossy ? 1 : depth;
+  wq.resource_limits().max_samples = lossy ? 1 : depth;
+  wq.resource_limits().max_samples_per_instance = lossy ? 1 : depth;
+  wq.resource_limits().allocated_samples = std::min(depth, 1000);
   wq.data_sharing().off();
   wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
   if (lossy) {

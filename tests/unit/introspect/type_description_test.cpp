@@ -116,6 +116,29 @@ TEST(TypeDescription, ASampleAfterALongerOneKeepsNothingOfIt) {
   EXPECT_EQ(field(decoder.decode(serialize<msg::TendonCommandPubSubType>(c)), "tension"), "");
 }
 
+TEST(TypeDescription, IndexFieldsReadFromTheBytesAsTheFullDecodeReadsThem) {
+  SampleDecoder decoder(discovered("softloop::msg::TendonCommand"));
+  msg::TendonCommand c;
+  c.robot_id("arm12");
+  c.seq(7);
+  c.source("a source of 17 ch");  // a string before the time: its length moves the int64's offset
+  c.sim_time_ns(1234567890123456789LL);
+  c.tension({1.0});
+  std::string robot;
+  std::optional<std::int64_t> sim;
+  ASSERT_TRUE(decoder.index(serialize<msg::TendonCommandPubSubType>(c), robot, sim));
+  EXPECT_EQ(robot, "arm12");
+  EXPECT_EQ(sim, 1234567890123456789LL);
+  SampleDecoder poses(discovered("softloop::msg::PoseMeasurement"));
+  msg::PoseMeasurement p;
+  p.robot_id("r");
+  p.sample_time_ns(-5);
+  ASSERT_TRUE(poses.index(serialize<msg::PoseMeasurementPubSubType>(p), robot, sim));
+  EXPECT_EQ(robot, "r");
+  EXPECT_EQ(sim, -5);
+  EXPECT_FALSE(poses.index({0, 1, 0, 0, 9}, robot, sim));  // truncated: neither way reads it
+}
+
 TEST(TypeDescription, NestedStructsAndSequencesOfStructs) {
   const auto d = discovered("softloop::msg::Clock");
   // Fast DDS names a nested type by its unqualified name in the DynamicType it builds from a TypeObject

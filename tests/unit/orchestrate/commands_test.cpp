@@ -26,8 +26,15 @@ TEST(Commands, EveryProcessGetsItsOwnOptions) {
              physics { launch { extra_args: ["--verbose"] } } } })",
                                 "s", dir.path.string());
   const auto train = phase_commands(s, s.phases(0), {"/bin", "/r/training", 17, "", ""});
-  ASSERT_EQ(train.size(), 3u);
+  ASSERT_EQ(train.size(), 4u);
   EXPECT_EQ(train[0].argv[0], "/bin/softloop-physics");
+  // every phase is recorded by default, into its folder; physics and sensing report their counters
+  EXPECT_EQ(train[3].name, "recorder");
+  EXPECT_EQ(train[3].argv[0], "/bin/softloop-record");
+  EXPECT_EQ(arg_after(train[3].argv, "--out"), "/r/training/recording.db");
+  EXPECT_EQ(arg_after(train[3].argv, "--domain"), "17");
+  EXPECT_EQ(arg_after(train[0].argv, "--report"), "/r/training/physics.report.json");
+  EXPECT_EQ(arg_after(train[1].argv, "--report"), "/r/training/sensing.report.json");
   EXPECT_EQ(arg_after(train[0].argv, "--participants"), "sensing,trainer");
   EXPECT_EQ(arg_after(train[0].argv, "--duration"), "20");
   EXPECT_EQ(arg_after(train[0].argv, "--domain"), "17");
@@ -38,7 +45,7 @@ TEST(Commands, EveryProcessGetsItsOwnOptions) {
   EXPECT_EQ(train[2].log_path, "/r/training/trainer.log");
 
   const auto track = phase_commands(s, s.phases(1), {"/bin", "/r/delayed", 17, "/m", "/m/data.pb"});
-  ASSERT_EQ(track.size(), 4u);
+  ASSERT_EQ(track.size(), 5u);
   EXPECT_EQ(arg_after(track[0].argv, "--participants"), "sensing,planner,controller");
   EXPECT_EQ(track[0].argv.back(), "--verbose");
   EXPECT_EQ(arg_after(track[2].argv, "--workspace"), "/m/data.pb");
@@ -102,6 +109,24 @@ TEST(Commands, EachLawGetsTheModelItRunsOnAndItsOptions) {
 
 TEST(Commands, CommandLineQuotesWhatTheShellWouldSplit) {
   EXPECT_EQ(command_line({"/a/b", "--x", "1.5", "it's", "a b", ""}), "/a/b --x 1.5 'it'\\''s' 'a b' ''");
+}
+
+}  // namespace
+}  // namespace softloop::orchestrate
+
+namespace softloop::orchestrate {
+namespace {
+
+TEST(Commands, RecordFalseStartsNoRecorder) {
+  test::TempDir dir("commands-record");
+  dir.file("arm.pbtxt", "");
+  const auto s = parse_scenario(R"(name: "t" robot_model: "arm.pbtxt" seed: 9 results_dir: "out" record: false
+                                   phases { name: "training" kind: TRAIN })",
+                                "s", dir.path.string());
+  EXPECT_FALSE(records(s));
+  const auto train = phase_commands(s, s.phases(0), {"/bin", "/r/training", 17, "", ""});
+  ASSERT_EQ(train.size(), 3u);
+  for (const auto& p : train) EXPECT_NE(p.name, "recorder");
 }
 
 }  // namespace
