@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Load benchmark of softloop-record (run by hand, not in the test suite): probe_publisher writes RATE small
-# samples per second (probe::Reading, 152 B serialized, reliable keep-last 1000) for SECONDS; softloop-record
+# samples per second (probe::Reading, 152 B serialized, reliable, a history as deep as the run) for SECONDS; softloop-record
 # records them; the summary must show every sample and zero gaps. Also measures softloop-topic hz on the stream.
 # usage: tests/bench/record/record_load.sh [BUILD_DIR] [RATE] [SECONDS]
 set -euo pipefail
@@ -8,19 +8,19 @@ build=${1:-build} rate=${2:-10000} seconds=${3:-30}
 bin=$build/bin
 domain=$(( $$ % 233 ))
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+pids=()
+trap 'for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done; rm -rf "$tmp"' EXIT
 count=$(( rate * seconds ))
-"$bin/softloop-record" --domain "$domain" --out "$tmp/load.db" > "$tmp/record.json" 2> "$tmp/record.log" & rec=$!
+"$bin/softloop-record" --domain "$domain" --out "$tmp/load.db" > "$tmp/record.json" 2> "$tmp/record.log" & rec=$!; pids+=($rec)
 sleep 1
-/usr/bin/time -f "publisher: %e s wall, %U s user, %S s sys" \
-  "$bin/probe_publisher" --domain "$domain" --rate "$rate" --count "$count" --wait 10 --linger 5 > "$tmp/pub.txt" 2> "$tmp/pub.time" &
-pub=$!
+"$bin/probe_publisher" --domain "$domain" --rate "$rate" --count "$count" --depth "$count" --wait 10 --linger 5 > "$tmp/pub.txt" 2> /dev/null &
+pub=$!; pids+=($pub)
 sleep 2
 "$bin/softloop-topic" hz probe/Reading --domain "$domain" --duration 10 > "$tmp/hz.json" 2> /dev/null || true
 wait "$pub"
 sleep 1
 kill -INT "$rec"; wait "$rec"
-cat "$tmp/pub.txt" "$tmp/pub.time"
+cat "$tmp/pub.txt"
 grep -v "^recording\|^  writer" "$tmp/record.log" || true
 python3 - "$tmp/record.json" "$tmp/hz.json" "$count" "$(stat -c %s "$tmp/load.db")" <<'PY'
 import json, sys

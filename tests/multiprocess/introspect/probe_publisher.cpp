@@ -84,6 +84,7 @@ int main(int argc, char** argv) {
   wq.durability().kind = durability == "volatile" ? fdds::VOLATILE_DURABILITY_QOS : fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   wq.history().depth = lossy ? 1 : depth;
+  wq.resource_limits().max_instances = 1;  // one sensor per publisher
   wq.resource_limits().max_samples = lossy ? 1 : depth;
   wq.resource_limits().max_samples_per_instance = lossy ? 1 : depth;
   wq.resource_limits().allocated_samples = std::min(depth, 1000);
