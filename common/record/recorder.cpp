@@ -53,12 +53,16 @@ introspect::RecordSummary record(const RecorderOptions& o, const std::function<b
   const auto t0 = SteadyClock::now();
   auto last_commit = t0;
 
+  bool open = false;  // a transaction holds samples not committed yet
   auto drain = [&](bool all) {
     {
       std::lock_guard lock(queue_mutex);
       batch.swap(queue);
     }
-    if (!batch.empty()) store.begin();
+    if (!batch.empty()) {
+      store.begin();
+      open = true;
+    }
     for (auto& r : batch) {
       Topic& t = topics.at(*r.topic);
       MessageRow m;
@@ -78,12 +82,12 @@ introspect::RecordSummary record(const RecorderOptions& o, const std::function<b
     }
     batch.clear();
     const auto now = SteadyClock::now();
-    if (all || now - last_commit >= o.commit_period) {
-      if (all) store.begin();
+    if (open && (all || now - last_commit >= o.commit_period)) {
       store.commit();
       ++transactions;
-      last_commit = now;
+      open = false;
     }
+    if (all || now - last_commit >= o.commit_period) last_commit = now;
   };
 
   while (!stop_requested()) {

@@ -1,6 +1,6 @@
 # softloop-topic and softloop-record against probe_publisher, a writer of a type the tools are not compiled
 # with (probe.idl, generated here only), at known rates, contents and QoS; each case a separate ctest.
-if(NOT TARGET softloop-topic OR NOT TARGET softloop-record)
+if(NOT TARGET softloop-topic OR NOT TARGET softloop-record OR NOT TARGET softloop-replay)
   return()
 endif()
 set(probe_out ${CMAKE_CURRENT_BINARY_DIR}/probe)
@@ -19,7 +19,7 @@ target_compile_options(probe_idl PRIVATE -w)
 softloop_add_executable(probe_publisher SOURCES probe_publisher.cpp DEPS probe_idl CLI11::CLI11)
 
 foreach(case list_info echo_foreign_type echo_best_effort hz_1khz record_export_roundtrip gap_detection
-             sigint_during_recording sigkill_loses_at_most_a_transaction)
+             sigint_during_recording sigkill_loses_at_most_a_transaction replay_real_time)
   add_test(NAME introspect.${case}
     COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/introspect_test.py ${case}
             $<TARGET_FILE_DIR:softloop-topic> $<TARGET_FILE:probe_publisher>)

@@ -276,6 +276,26 @@ def case_sigkill_loses_at_most_a_transaction():
         pub.terminate()
 
 
+def case_replay_real_time():
+    with tempfile.TemporaryDirectory() as d:
+        db = os.path.join(d, "rt.db")
+        rec = record(db)
+        pub = probe("--rate", "100", "--count", "200", "--wait", "10")
+        pub.communicate(timeout=30)
+        time.sleep(0.5)
+        stop(rec)
+        hz = start([TOPIC_BIN, "hz", "probe/Reading", "--domain", str(DOMAIN), "--duration", "2.5"])
+        r = run([os.path.join(BIN, "softloop-replay"), db, "--domain", str(DOMAIN), "--topics", "probe/Reading",
+                 "--rate", "2", "--wait", "10"])
+        s = last_json(r.stdout)
+        check(s["messages_sent"] == 200 and 0.9 < s["seconds"] < 1.2, "200 samples sent in ~1 s at x2: %s" % s)
+        out, _ = hz.communicate(timeout=30)
+        h = last_json(out)
+        print(json.dumps(h))
+        check(h["samples"] == "200", "the live consumer got every replayed sample: %s" % h["samples"])
+        check(abs(h["rate_hz"] - 200) < 4, "replayed at 2 x 100 Hz: %s Hz" % h["rate_hz"])
+
+
 try:
     globals()["case_" + CASE]()
 finally:
