@@ -19,11 +19,12 @@ struct RawType::Keyer {
   t::DynamicData_ptr data;
 };
 
-RawType::RawType(const std::string& type_name, bool keyed, std::uint32_t max_size, t::DynamicType_ptr type) {
+RawType::RawType(const std::string& type_name, bool keyed, std::uint32_t max_size, t::DynamicType_ptr type,
+                 bool announce_type_object) {
   setName(type_name.c_str());
   m_typeSize = max_size > 0 ? max_size : 65536;
   m_isGetKeyDefined = keyed;
-  auto_fill_type_object(false);
+  auto_fill_type_object(announce_type_object);
   auto_fill_type_information(false);
   if (keyed && type) keyer_ = std::make_unique<Keyer>(type);
 }

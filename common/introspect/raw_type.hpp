@@ -1,8 +1,10 @@
 #pragma once
 // A Fast DDS TopicDataType that carries a sample's serialized bytes unchanged (the CDR encapsulation header
 // included), under the name of a discovered type: the recorder stores exactly what was on the wire and replay
-// sends it back. It announces no TypeObject and no TypeInformation (a reader that does never matches the writers
-// of a discovered type in Fast DDS 2.9). Keyed types compute the key hash through the discovered DynamicType.
+// sends it back. It announces no TypeInformation, and a reader no TypeObject (a reader that does never matches the
+// writers of a discovered type in Fast DDS 2.9); a replaying writer may announce the TypeObject registered for its
+// type name (announce_type_object), so that introspecting readers can decode it. Keyed types compute the key hash
+// through the discovered DynamicType.
 
 #include <cstdint>
 #include <memory>
@@ -22,7 +24,7 @@ class RawType : public eprosima::fastdds::dds::TopicDataType {
  public:
   // `type` is needed for keyed topics only (getKey); max_size [B] as the writers announce it.
   RawType(const std::string& type_name, bool keyed, std::uint32_t max_size,
-          eprosima::fastrtps::types::DynamicType_ptr type);
+          eprosima::fastrtps::types::DynamicType_ptr type, bool announce_type_object = false);
   ~RawType() override;
 
   bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override;

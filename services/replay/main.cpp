@@ -18,6 +18,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/types/DynamicPubSubType.h>
 #include <spdlog/spdlog.h>
 
 #include "app/logging.hpp"
@@ -89,8 +90,18 @@ int real_time(const record::Store& store, int domain, const std::vector<std::str
     const auto type = introspect::from_json(t.type_description, store.path() + ": " + t.name);
     bool keyed = false;
     for (const auto& m : type.members()) keyed = keyed || m.key();
-    fdds::TypeSupport ts(new introspect::RawType(t.type_name, keyed, 0, introspect::build(type)));
-    ts.register_type(p);
+    const auto dynamic = introspect::build(type);
+    // The TypeObject of the recorded type, into Fast DDS's registry under its name (registering a DynamicPubSubType
+    // does that), so that the raw writer announces it and softloop-topic or a recorder can decode the replay.
+    {
+      fdds::TypeSupport dyn(new eprosima::fastrtps::types::DynamicPubSubType(dynamic));
+      dyn.register_type(p);
+      p->unregister_type(t.type_name);
+    }
+    fdds::TypeSupport ts(new introspect::RawType(t.type_name, keyed, 0, dynamic, true));
+    if (ts.register_type(p) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot register the type " + t.type_name);
+    }
     fdds::Topic* topic = p->create_topic(t.name, t.type_name, fdds::TOPIC_QOS_DEFAULT);
     fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
     wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;

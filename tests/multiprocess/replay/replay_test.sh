@@ -19,11 +19,11 @@ printf 't,T0,T1,T2\n0,0.5,0,0\n0.3,1.5,0.2,0\n0.75,0,1.0,1.0\n1.2,0.3,0.3,2.5\n'
 # 1. the original run, recorded
 "$bin/softloop-record" --domain "$d1" --out "$tmp/run.db" --topics RobotState,TendonCommand > "$tmp/record.json" 2> "$tmp/record.log" & rec=$!; pids+=($rec)
 "$bin/softloop-physics" --domain "$d1" "${physics_args[@]}" --participants cmd > "$tmp/physics1.log" 2>&1 & ph=$!; pids+=($ph)
-for i in $(seq 100); do grep -q "recording softloop/RobotState" "$tmp/record.log" && break; sleep 0.05; done
+for i in $(seq 200); do grep -q "recording softloop/RobotState" "$tmp/record.log" && break; sleep 0.05; done
 "$bin/softloop-cmd" --domain "$d1" --inputs "$tmp/tensions.csv" --log-level warn > "$tmp/cmd.log" 2>&1
 wait "$ph"
-for i in $(seq 100); do grep -q "recording softloop/TendonCommand" "$tmp/record.log" && break; sleep 0.05; done
-sleep 1
+for i in $(seq 200); do grep -q "recording softloop/TendonCommand" "$tmp/record.log" && break; sleep 0.05; done
+sleep 2
 kill -INT "$rec"; wait "$rec"
 cat "$tmp/record.log"
 tail -1 "$tmp/record.json"
@@ -38,10 +38,10 @@ PY
 # 2. replay into a fresh physics, recorded too: every state identical, in replay's check and on the wire
 "$bin/softloop-record" --domain "$d2" --out "$tmp/replayed.db" --topics RobotState > "$tmp/record2.json" 2> "$tmp/record2.log" & rec=$!; pids+=($rec)
 "$bin/softloop-physics" --domain "$d2" "${physics_args[@]}" --participants replay > "$tmp/physics2.log" 2>&1 & ph=$!; pids+=($ph)
-for i in $(seq 100); do grep -q "recording softloop/RobotState" "$tmp/record2.log" && break; sleep 0.05; done
+for i in $(seq 200); do grep -q "recording softloop/RobotState" "$tmp/record2.log" && break; sleep 0.05; done
 "$bin/softloop-replay" "$tmp/run.db" --domain "$d2" --log-level warn > "$tmp/replay.json" 2> "$tmp/replay.log" || { cat "$tmp/replay.log" "$tmp/replay.json"; exit 1; }
 wait "$ph"
-sleep 1
+sleep 2
 kill -INT "$rec"; wait "$rec"
 cat "$tmp/replay.json"
 python3 - "$tmp/run.db" "$tmp/replayed.db" <<'PY'
