@@ -11,6 +11,7 @@
 #include <fastrtps/types/TypeObjectFactory.h>
 #include <gtest/gtest.h>
 
+#include "introspect/raw_type.hpp"
 #include "introspect/sample_decoder.hpp"
 
 // From the generated <dds/softloopTypeObject.h>, which is not included: it says `using namespace
@@ -167,6 +168,28 @@ TEST(TypeDescription, TruncatedBytesAreRefusedNotCrashed) {
   TypeDescription bad;
   bad.set_kind("union");
   EXPECT_THROW(build(bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace softloop::introspect
+
+namespace softloop::introspect {
+namespace {
+
+// A replaying writer's samples carry the key hash RawType computes through the rebuilt type: it must equal the
+// generated code's (a keyed sample without a valid key hash aborts a Fast DDS 2.9 reader).
+TEST(RawType, KeyHashOfARebuiltTypeEqualsTheGeneratedOne) {
+  const auto d = from_json(to_json(discovered("softloop::msg::PoseMeasurement")), "test");
+  RawType raw("softloop::msg::PoseMeasurement", true, 0, build(d));
+  msg::PoseMeasurement p;
+  p.robot_id("arm3");
+  p.seq(9);
+  RawSample s{serialize<msg::PoseMeasurementPubSubType>(p)};
+  eprosima::fastrtps::rtps::InstanceHandle_t mine, generated;
+  ASSERT_TRUE(raw.getKey(&s, &mine));
+  msg::PoseMeasurementPubSubType ps;
+  ASSERT_TRUE(ps.getKey(&p, &generated));
+  EXPECT_EQ(mine, generated);
 }
 
 }  // namespace
