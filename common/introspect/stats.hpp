@@ -5,7 +5,7 @@
 // hz: from consecutive timestamps t_0 < t_1 < ... of one writer, the periods T_i = t_i - t_{i-1} [s]:
 //   mean T̄ = (t_n - t_0) / n, min, max, standard deviation sqrt(Σ (T_i - T̄)² / n); rate = 1 / T̄.
 // delay: latency d_i = reception_i - source_i [s]; percentiles by nearest rank on the sorted d.
-// bw: bytes / (t_last - t_first) over the window, and bytes per message.
+// bw: bytes / (t_last - t_first) over the window (source timestamps), and bytes per message.
 
 #include <cstddef>
 #include <cstdint>
@@ -39,7 +39,7 @@ struct Bandwidth {
   std::uint64_t bytes = 0;         // [B]
 };
 
-// bytes[i] received at reception_ns[i] (same length).
-Bandwidth bandwidth(const std::vector<std::uint64_t>& bytes, const std::vector<std::int64_t>& reception_ns);
+// bytes[i] of the sample stamped times_ns[i] (same length; softloop-topic passes the source timestamps).
+Bandwidth bandwidth(const std::vector<std::uint64_t>& bytes, const std::vector<std::int64_t>& times_ns);
 
 }  // namespace softloop::introspect

@@ -219,7 +219,8 @@ int listen(Observer& obs, const std::string& verb, const Options& o, TopicSummar
       s.set_sim_delay_max_s(sp.max);
       if (!final) std::fprintf(stderr, "delay p50 %.1f us p90 %.1f p99 %.1f max %.1f  n=%zu\n", p.p50, p.p90, p.p99, p.max, p.count);
     } else if (verb == "bw") {
-      const Bandwidth b = bandwidth(tail(bytes), tail(reception));
+      // over the writers' source timestamps: the stream's own spacing, not the bursts of a reader catching up
+      const Bandwidth b = bandwidth(tail(bytes), tail(source));
       s.set_bytes_per_second(b.bytes_per_second);
       s.set_bytes_per_message(b.bytes_per_message);
       s.set_bytes(static_cast<std::int64_t>(b.bytes));
