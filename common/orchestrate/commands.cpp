@@ -24,6 +24,9 @@ std::string PhaseFiles::report(const std::string& d, const std::string& p) {
 }
 std::string PhaseFiles::log(const std::string& d, const std::string& p) { return (fs::path(d) / (p + ".log")).string(); }
 std::string PhaseFiles::progress(const std::string& d) { return (fs::path(d) / "progress").string(); }
+std::string PhaseFiles::recording(const std::string& d) { return (fs::path(d) / "recording.db").string(); }
+
+bool records(const Scenario& s) { return !s.has_record() || s.record(); }
 
 std::uint64_t process_seed(std::uint64_t scenario_seed, const std::string& process) {
   // FNV-1a of the name, mixed with the scenario seed: independent streams per process.
@@ -69,6 +72,7 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
     out.push_back({name, std::move(argv), PhaseFiles::log(ctx.phase_dir, name)});
   };
 
+
   {  // physics: the clock master; waits for every other process of the phase
     const Physics& o = p.physics();
     std::vector<std::string> a{program(o.launch(), ctx, "physics")};
@@ -89,7 +93,8 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
     common(a, s, o.launch(), ctx);
     a.insert(a.end(), {"--rate", num(o.rate_hz()), "--latency", num(o.latency_s()), "--jitter", num(o.jitter_s()),
                        "--noise-sigma", num(o.noise_sigma_m()), "--drop", num(o.drop_probability()), "--seed",
-                       std::to_string(process_seed(s.seed(), "sensing"))});
+                       std::to_string(process_seed(s.seed(), "sensing")), "--report",
+                       PhaseFiles::report(ctx.phase_dir, "sensing")});
     finish(a, o.launch());
     spec("sensing", a);
   }
@@ -146,6 +151,10 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
                        PhaseFiles::report(ctx.phase_dir, "controller")});
     finish(b, c.launch());
     spec("controller", b);
+  }
+  if (records(s)) {  // every topic of the phase; stopped with SIGTERM when the phase ends (it commits and exits 0)
+    spec("recorder", {(fs::path(ctx.bin_dir) / "softloop-record").string(), "--domain", std::to_string(ctx.domain),
+                      "--log-level", "warn", "--out", PhaseFiles::recording(ctx.phase_dir)});
   }
   return out;
 }

@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
     const cosim::LatencySummary lat = master.loop_latency();
     const auto ns = [](double us) { return static_cast<std::int64_t>(std::llround(us * 1e3)); };
     app::write_report(report_path, "physics",
-                      {{"steps", static_cast<std::int64_t>(c.steps)}, {"states", static_cast<std::int64_t>(c.states)},
+                      {{"steps", static_cast<std::int64_t>(c.steps)}, {"states_published", static_cast<std::int64_t>(c.states)},
                        {"commands_received", static_cast<std::int64_t>(c.commands_received)},
                        {"commands_rejected", static_cast<std::int64_t>(c.commands_rejected)},
                        {"commands_clamped", static_cast<std::int64_t>(c.commands_clamped)},

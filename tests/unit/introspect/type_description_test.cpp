@@ -1,0 +1,196 @@
+// The discovered-type path without a network: the TypeObject fastddsgen generates for softloop's own types (the
+// one a writer announces) -> DynamicType -> TypeDescription -> JSON -> rebuilt DynamicType, which must decode
+// the bytes the generated code serializes, to the exact values.
+#include "introspect/type_description.hpp"
+
+#include <cstring>
+#include <sstream>
+
+#include <dds/softloop.h>
+#include <dds/softloopPubSubTypes.h>
+#include <fastrtps/types/TypeObjectFactory.h>
+#include <gtest/gtest.h>
+
+#include "introspect/raw_type.hpp"
+#include "introspect/sample_decoder.hpp"
+
+// From the generated <dds/softloopTypeObject.h>, which is not included: it says `using namespace
+// eprosima::fastrtps::types`, whose operator== templates make Protobuf's headers ambiguous.
+void registersoftloopTypes();
+
+namespace softloop::introspect {
+namespace {
+
+namespace t = eprosima::fastrtps::types;
+
+TypeDescription discovered(const std::string& name) {
+  static const bool once = (registersoftloopTypes(), true);
+  (void)once;
+  auto* f = t::TypeObjectFactory::get_instance();
+  const t::TypeIdentifier* id = f->get_type_identifier_trying_complete(name);
+  const t::TypeObject* obj = f->get_type_object(id);
+  return describe(f->build_dynamic_type(name, id, obj));
+}
+
+template <class PubSub, class Msg>
+std::vector<std::uint8_t> serialize(Msg& m) {
+  PubSub ps;
+  eprosima::fastrtps::rtps::SerializedPayload_t p(ps.getSerializedSizeProvider(&m)());
+  EXPECT_TRUE(ps.serialize(&m, &p));
+  return std::vector<std::uint8_t>(p.data, p.data + p.length);
+}
+
+std::string field(const DecodedSample& s, const std::string& name) {
+  for (const auto& f : s.fields) {
+    if (f.name == name) return f.text;
+  }
+  ADD_FAILURE() << "no field " << name;
+  return "";
+}
+
+TEST(TypeDescription, PoseMeasurementAsDiscovered) {
+  const auto d = discovered("softloop::msg::PoseMeasurement");
+  EXPECT_EQ(to_idl(d),
+            "struct softloop::msg::PoseMeasurement {\n"
+            "  @key string<32> robot_id;\n"
+            "  uint64 seq;\n"
+            "  int64 sample_time_ns;\n"
+            "  int64 delivery_time_ns;\n"
+            "  float64 position[3];\n"
+            "};\n");
+  EXPECT_EQ(column_names(d), (std::vector<std::string>{"robot_id", "seq", "sample_time_ns", "delivery_time_ns",
+                                                       "position[0]", "position[1]", "position[2]"}));
+}
+
+TEST(TypeDescription, RebuiltFromJsonDecodesTheGeneratedBytesExactly) {
+  const auto d = from_json(to_json(discovered("softloop::msg::RobotState")), "test");
+  msg::RobotState s;
+  s.robot_id("arm7");
+  s.seq(42);
+  s.sim_time_ns(-1234567890123LL);
+  s.q({0.1, 1.0 / 3.0, -2e-308});
+  s.q_dot({});
+  s.tip_position({1.0 / 7.0, 0.0, -0.0});
+  s.tip_orientation({1, 0, 0, 0});
+  s.tension({3.0, 0.5});
+  s.solver_status(msg::SOLVER_NON_FINITE);
+  s.solver_message("NaN, at step 3");
+  SampleDecoder decoder(d);
+  const auto out = decoder.decode(serialize<msg::RobotStatePubSubType>(s));
+  EXPECT_EQ(field(out, "robot_id"), "arm7");
+  EXPECT_EQ(field(out, "seq"), "42");
+  EXPECT_EQ(field(out, "sim_time_ns"), "-1234567890123");
+  EXPECT_EQ(std::stod(field(out, "tip_position[0]")), 1.0 / 7.0);  // 17 digits round-trip
+  // a sequence in one field, its elements space separated, each printed so that it parses back to itself
+  std::istringstream q(field(out, "q"));
+  double q0 = 0, q1 = 0, q2 = 0;
+  q >> q0 >> q1 >> q2;
+  EXPECT_EQ(q0, 0.1);
+  EXPECT_EQ(q1, 1.0 / 3.0);
+  EXPECT_EQ(q2, -2e-308);  // subnormal
+  EXPECT_EQ(field(out, "q").substr(0, 20), "0.10000000000000001 ");
+  EXPECT_EQ(field(out, "q_dot"), "");
+  EXPECT_EQ(field(out, "tension"), "3 0.5");
+  EXPECT_EQ(field(out, "solver_status"), "SOLVER_NON_FINITE");
+  EXPECT_EQ(field(out, "solver_message"), "NaN, at step 3");
+  EXPECT_EQ(out.json.substr(0, 35), "{\"robot_id\":\"arm7\",\"seq\":42,\"sim_ti");
+
+  std::string robot;
+  std::optional<std::int64_t> sim;
+  EXPECT_TRUE(decoder.index(serialize<msg::RobotStatePubSubType>(s), robot, sim));
+  EXPECT_EQ(robot, "arm7");
+  EXPECT_EQ(sim, -1234567890123LL);
+}
+
+TEST(TypeDescription, ASampleAfterALongerOneKeepsNothingOfIt) {
+  SampleDecoder decoder(discovered("softloop::msg::TendonCommand"));
+  msg::TendonCommand c;
+  c.tension({1.0, 2.0, 3.0, 4.0});
+  c.source("controller");
+  EXPECT_EQ(field(decoder.decode(serialize<msg::TendonCommandPubSubType>(c)), "tension"), "1 2 3 4");
+  c.tension({5.0});
+  c.source("cmd");
+  const auto out = decoder.decode(serialize<msg::TendonCommandPubSubType>(c));
+  EXPECT_EQ(field(out, "tension"), "5");
+  EXPECT_EQ(field(out, "source"), "cmd");
+  c.tension({});
+  EXPECT_EQ(field(decoder.decode(serialize<msg::TendonCommandPubSubType>(c)), "tension"), "");
+}
+
+TEST(TypeDescription, IndexFieldsReadFromTheBytesAsTheFullDecodeReadsThem) {
+  SampleDecoder decoder(discovered("softloop::msg::TendonCommand"));
+  msg::TendonCommand c;
+  c.robot_id("arm12");
+  c.seq(7);
+  c.source("a source of 17 ch");  // a string before the time: its length moves the int64's offset
+  c.sim_time_ns(1234567890123456789LL);
+  c.tension({1.0});
+  std::string robot;
+  std::optional<std::int64_t> sim;
+  ASSERT_TRUE(decoder.index(serialize<msg::TendonCommandPubSubType>(c), robot, sim));
+  EXPECT_EQ(robot, "arm12");
+  EXPECT_EQ(sim, 1234567890123456789LL);
+  SampleDecoder poses(discovered("softloop::msg::PoseMeasurement"));
+  msg::PoseMeasurement p;
+  p.robot_id("r");
+  p.sample_time_ns(-5);
+  ASSERT_TRUE(poses.index(serialize<msg::PoseMeasurementPubSubType>(p), robot, sim));
+  EXPECT_EQ(robot, "r");
+  EXPECT_EQ(sim, -5);
+  EXPECT_FALSE(poses.index({0, 1, 0, 0, 9}, robot, sim));  // truncated: neither way reads it
+}
+
+TEST(TypeDescription, NestedStructsAndSequencesOfStructs) {
+  const auto d = discovered("softloop::msg::Clock");
+  // Fast DDS names a nested type by its unqualified name in the DynamicType it builds from a TypeObject
+  EXPECT_NE(to_idl(d).find("sequence<RosterEntry, 16> roster;"), std::string::npos) << to_idl(d);
+  EXPECT_NE(to_idl(d).find("struct RosterEntry {\n  string<32> name;\n  int16 stage;\n  uint64 counts[5];\n};"),
+            std::string::npos);
+  msg::Clock c;
+  c.robot_id("a");
+  msg::RosterEntry e;
+  e.name("sensing");
+  e.stage(1);
+  e.counts({1, 2, 3, 4, 5});
+  c.roster({e});
+  SampleDecoder decoder(d);
+  const auto out = decoder.decode(serialize<msg::ClockPubSubType>(c));
+  EXPECT_EQ(field(out, "roster"), "[{\"name\":\"sensing\",\"stage\":1,\"counts\":[1,2,3,4,5]}]");
+}
+
+TEST(TypeDescription, TruncatedBytesAreRefusedNotCrashed) {
+  SampleDecoder decoder(discovered("softloop::msg::PoseMeasurement"));
+  msg::PoseMeasurement p;
+  auto bytes = serialize<msg::PoseMeasurementPubSubType>(p);
+  bytes.resize(10);
+  EXPECT_THROW(decoder.decode(bytes), std::invalid_argument);
+  EXPECT_THROW(from_json("{\"kind\": 3", "file.db"), std::invalid_argument);
+  TypeDescription bad;
+  bad.set_kind("union");
+  EXPECT_THROW(build(bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace softloop::introspect
+
+namespace softloop::introspect {
+namespace {
+
+// A replaying writer's samples carry the key hash RawType computes through the rebuilt type: it must equal the
+// generated code's (a keyed sample without a valid key hash aborts a Fast DDS 2.9 reader).
+TEST(RawType, KeyHashOfARebuiltTypeEqualsTheGeneratedOne) {
+  const auto d = from_json(to_json(discovered("softloop::msg::PoseMeasurement")), "test");
+  RawType raw("softloop::msg::PoseMeasurement", true, 0, build(d));
+  msg::PoseMeasurement p;
+  p.robot_id("arm3");
+  p.seq(9);
+  RawSample s{serialize<msg::PoseMeasurementPubSubType>(p)};
+  eprosima::fastrtps::rtps::InstanceHandle_t mine, generated;
+  ASSERT_TRUE(raw.getKey(&s, &mine));
+  msg::PoseMeasurementPubSubType ps;
+  ASSERT_TRUE(ps.getKey(&p, &generated));
+  EXPECT_EQ(mine, generated);
+}
+
+}  // namespace
+}  // namespace softloop::introspect
