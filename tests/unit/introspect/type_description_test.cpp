@@ -144,18 +144,22 @@ TEST(TypeDescription, NestedStructsAndSequencesOfStructs) {
   const auto d = discovered("softloop::msg::Clock");
   // Fast DDS names a nested type by its unqualified name in the DynamicType it builds from a TypeObject
   EXPECT_NE(to_idl(d).find("sequence<RosterEntry, 16> roster;"), std::string::npos) << to_idl(d);
-  EXPECT_NE(to_idl(d).find("struct RosterEntry {\n  string<32> name;\n  int16 stage;\n  uint64 counts[5];\n};"),
-            std::string::npos);
+  EXPECT_NE(to_idl(d).find("struct RosterEntry {\n  string<32> name;\n  int16 stage;\n  uint16 inputs;\n  "
+                           "uint16 outputs;\n  uint64 counts[5];\n};"),
+            std::string::npos)
+      << to_idl(d);
   msg::Clock c;
   c.robot_id("a");
   msg::RosterEntry e;
   e.name("sensing");
   e.stage(1);
+  e.inputs(1);
+  e.outputs(2);
   e.counts({1, 2, 3, 4, 5});
   c.roster({e});
   SampleDecoder decoder(d);
   const auto out = decoder.decode(serialize<msg::ClockPubSubType>(c));
-  EXPECT_EQ(field(out, "roster"), "[{\"name\":\"sensing\",\"stage\":1,\"counts\":[1,2,3,4,5]}]");
+  EXPECT_EQ(field(out, "roster"), "[{\"name\":\"sensing\",\"stage\":1,\"inputs\":1,\"outputs\":2,\"counts\":[1,2,3,4,5]}]");
 }
 
 TEST(TypeDescription, TruncatedBytesAreRefusedNotCrashed) {
