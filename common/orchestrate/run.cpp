@@ -37,6 +37,14 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// With Scenario.models_dir the trained models are given: TRAIN phases are not run.
+bool skipped(const Scenario& s, const Phase& phase) { return s.has_models_dir() && phase.kind() == TRAIN; }
+
+// The babbling dataset of Scenario.models_dir ("" without one): the planner's workspace.
+std::string trained_dataset(const Scenario& s) {
+  return s.has_models_dir() ? (fs::path(s.models_dir()) / "dataset.pb").string() : std::string();
+}
+
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 struct PhaseResult {
@@ -253,9 +261,10 @@ unsigned run_domain(const Scenario& s) {
 std::string print_commands(const Scenario& s, const RunOptions& o) {
   const std::string results = o.results_dir.empty() ? s.results_dir() : o.results_dir;
   std::string out;
-  std::string models_dir, dataset_file;
+  std::string models_dir = s.models_dir(), dataset_file = trained_dataset(s);
   const unsigned domain = run_domain(s);
   for (const Phase& phase : s.phases()) {
+    if (skipped(s, phase)) continue;
     PhaseContext ctx{o.bin_dir, (fs::path(results) / phase.name()).string(), domain, models_dir, dataset_file};
     for (const auto& spec : phase_commands(s, phase, ctx)) {
       out += phase.name() + " " + spec.name + " " + command_line(spec.argv) + "\n";
@@ -277,9 +286,18 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
   const unsigned domain = run_domain(s);
 
   std::vector<PhaseResult> phases;
-  std::string models_dir, dataset_file;
+  std::string models_dir = s.models_dir(), dataset_file = trained_dataset(s);
+  std::vector<std::string> skipped_phases;
   for (int i = 0; i < s.phases_size(); ++i) {
     const Phase& phase = s.phases(i);
+    if (skipped(s, phase)) {
+      skipped_phases.push_back(phase.name());
+      if (o.progress) {
+        *o.progress << "[" << i + 1 << "/" << s.phases_size() << "] " << phase.name() << ": skipped, models from "
+                    << s.models_dir() << std::endl;
+      }
+      continue;
+    }
     const std::string dir = (fs::path(results) / phase.name()).string();
     fs::remove_all(dir);
     fs::create_directories(dir);
@@ -347,6 +365,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
     summary.add_phases(r.name);
     phase_summaries.push_back(phase_summary(r));
   }
+  if (s.has_models_dir()) summary.set_models_dir(s.models_dir());
+  for (const auto& p : skipped_phases) summary.add_skipped_phases(p);
   for (const auto& p : plots) summary.add_plots(p);
   if (!plot_error.empty()) summary.set_plot_error(plot_error);
   app::write_file_atomically(result.summary_path, summary_json(summary, phase_summaries));

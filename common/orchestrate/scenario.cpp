@@ -152,6 +152,9 @@ std::shared_ptr<const rod::RodModel> load_rod(const Check& c, const std::string&
   }
 }
 
+// What a TRAIN phase leaves in its models folder.
+constexpr const char* kTrainedFiles[] = {"dataset.pb", "forward1.pb", "forward2.pb", "inverse.pb", "inverse2.pb"};
+
 void validate(const Scenario& s, const Check& c) {
   if (s.robot_model().empty()) c.fail("robot_model", "\"\"", "a rod model file is required");
   if (!fs::exists(s.robot_model())) c.fail("robot_model", "\"" + s.robot_model() + "\"", "no such file");
@@ -172,6 +175,16 @@ void validate(const Scenario& s, const Check& c) {
   static const std::regex name_re("[a-z0-9_]+");
   std::set<std::string> names;
   bool trained = false;
+  if (s.has_models_dir()) {
+    // Already-trained models stand in for every TRAIN phase: the folder must hold what a TRAIN phase writes.
+    if (!fs::is_directory(s.models_dir())) c.fail("models_dir", "\"" + s.models_dir() + "\"", "no such folder");
+    for (const char* file : kTrainedFiles) {
+      if (!fs::exists(fs::path(s.models_dir()) / file)) {
+        c.fail("models_dir", "\"" + s.models_dir() + "\"", std::string("has no ") + file + " (not a TRAIN phase's models folder)");
+      }
+    }
+    trained = true;
+  }
   for (int i = 0; i < s.phases_size(); ++i) {
     const Phase& ph = s.phases(i);
     const std::string at = "phases[" + std::to_string(i) + "]";
@@ -315,11 +328,14 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
     throw ScenarioError(origin + ": " + (errors.text.empty() ? "not a softloop.scenario.Scenario" : errors.text));
   }
   if (!s.robot_model().empty()) s.set_robot_model(resolve(s.robot_model(), base_dir));
+  if (s.has_models_dir()) s.set_models_dir(resolve(s.models_dir(), base_dir));
   resolve_paths(s.mutable_defaults(), base_dir);
   for (auto& ph : *s.mutable_phases()) resolve_paths(ph.mutable_processes(), base_dir);
   validate(s, Check{origin});
   return s;
 }
+
+void validate_scenario(const Scenario& s, const std::string& origin) { validate(s, Check{origin}); }
 
 Scenario load_scenario(const std::string& path) {
   std::ifstream in(path);

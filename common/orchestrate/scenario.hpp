@@ -30,6 +30,9 @@ scenario::Scenario load_scenario(const std::string& path);
 // Parses scenario text (`origin` names it in errors) and validates it; paths are resolved against `base_dir`.
 scenario::Scenario parse_scenario(const std::string& text, const std::string& origin, const std::string& base_dir);
 
+// Validates an already-parsed scenario (paths as they are); `origin` names it in errors. Throws ScenarioError.
+void validate_scenario(const scenario::Scenario& s, const std::string& origin);
+
 // The resolved options of each process of `phase` (all fields set).
 scenario::Processes effective_processes(const scenario::Scenario& s, const scenario::Phase& phase);
 scenario::Time effective_time(const scenario::Scenario& s);

@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
   cli.add_option("--bin-dir", bin_dir, "folder of the softloop-* executables (default: this program's folder)");
   cli.add_option("--domain", domain, "DDS domain id (overrides the scenario's; default derived from the pid)")
       ->check(CLI::Range(0, 232));
+  std::string models_dir;
+  cli.add_option("--models", models_dir,
+                 "already-trained models (a TRAIN phase's RESULTS/PHASE/models folder): TRAIN phases are skipped");
   cli.add_flag("--print-commands", print, "print 'PHASE PROCESS COMMAND' for every process and exit");
   cli.add_option("--plot-script", plot_script, "plot script run with /usr/bin/python3 RESULTS_DIR")->capture_default_str();
   cli.add_flag("--no-plots", no_plots, "do not make the PNG plots");
@@ -44,6 +47,10 @@ int main(int argc, char** argv) {
   scenario::Scenario s;
   try {
     s = orchestrate::load_scenario(scenario_path);
+    if (!models_dir.empty()) {
+      s.set_models_dir(fs::absolute(models_dir).lexically_normal().string());
+      orchestrate::validate_scenario(s, scenario_path + " with --models");
+    }
   } catch (const std::exception& e) {
     std::cerr << "softloop-run: " << e.what() << "\n";
     return 2;

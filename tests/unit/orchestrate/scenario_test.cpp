@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "orchestrate/run.hpp"
 #include "temp_dir.hpp"
 
 namespace softloop::orchestrate {
@@ -119,6 +120,27 @@ TEST_F(ScenarioTest, APhaseMayRunAnotherPlantWithTheSameTendons) {
                         processes { physics { model_file: "payload.pbtxt" } } })")
                 .find("only TRACK phases may run another plant"),
             std::string::npos);
+}
+
+// Already-trained models (Scenario.models_dir, softloop-run --models): TRAIN phases are skipped and every TRACK
+// phase takes its models and workspace from the folder, which must hold what a TRAIN phase writes.
+TEST_F(ScenarioTest, TrainedModelsStandInForTheTrainPhase) {
+  const std::string track = R"(robot_model: "arm.pbtxt" results_dir: "o" models_dir: "m"
+                               phases { name: "t" kind: TRAIN } phases { name: "p" kind: TRACK })";
+  EXPECT_EQ(error_of(track), "s.pbtxt: models_dir = \"" + (dir.path / "m").string() + "\": no such folder");
+  for (const char* f : {"dataset.pb", "forward1.pb", "forward2.pb", "inverse.pb"}) dir.file(std::string("m/") + f, "x");
+  EXPECT_EQ(error_of(track), "s.pbtxt: models_dir = \"" + (dir.path / "m").string() +
+                                 "\": has no inverse2.pb (not a TRAIN phase's models folder)");
+  dir.file("m/inverse2.pb", "x");
+  // A TRACK phase without an earlier TRAIN phase is valid with models_dir.
+  EXPECT_EQ(error_of(R"(robot_model: "arm.pbtxt" results_dir: "o" models_dir: "m" phases { name: "p" kind: TRACK })"), "");
+  const auto s = parse(track);
+  RunOptions o;
+  o.bin_dir = "/bin";
+  const std::string lines = print_commands(s, o);
+  EXPECT_EQ(lines.find("t physics"), std::string::npos) << lines;  // the TRAIN phase does not run
+  EXPECT_NE(lines.find("--model " + (dir.path / "m" / "forward2.pb").string()), std::string::npos) << lines;
+  EXPECT_NE(lines.find("--workspace " + (dir.path / "m" / "dataset.pb").string()), std::string::npos) << lines;
 }
 
 TEST_F(ScenarioTest, SyntaxErrorsNameTheLine) {

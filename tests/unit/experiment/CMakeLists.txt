@@ -1,0 +1,4 @@
+softloop_add_test(experiment_test
+  SOURCES design_test.cpp results_test.cpp
+  DEPS softloop::experiment
+  LABELS unit)
