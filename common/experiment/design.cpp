@@ -326,9 +326,12 @@ Design make_design(const Experiment& input, const std::string& origin, const std
   }
   d.base = resolve(base, fixed, base_dir, models).scenario;
 
-  // Every axis level on its own, so that a refusal names exactly one axis and one value.
+  // Every axis level on its own: a path or a value of the wrong type is refused at once; a value the scenario
+  // refuses with the other axes at their base values is remembered, so that a point it breaks names it.
   std::set<std::string> names;
-  for (const Axis& a : e.axes()) {
+  std::map<std::pair<int, int>, std::string> refused_alone;  // (axis, level) -> the refusal
+  for (int k = 0; k < e.axes_size(); ++k) {
+    const Axis& a = e.axes(k);
     const std::string name = axis_name(a);
     if (name.empty()) throw AxisError(origin + ": an axis has neither a name nor paths");
     if (!names.insert(name).second) throw AxisError(origin + ": axis \"" + name + "\" appears twice");
@@ -337,22 +340,27 @@ Design make_design(const Experiment& input, const std::string& origin, const std
     if (a.levels_size() > 0 && (a.paths_size() > 0 || a.values_size() > 0)) {
       throw AxisError(origin + ": axis " + name + ": give either levels or paths and values");
     }
-    static const std::regex label_re("[A-Za-z0-9_.+*-]+");
+    static const std::regex label_re("[^,\\s\"]+");
     const auto labels = axis_labels(a);
     std::set<std::string> seen;
     for (int i = 0; i < static_cast<int>(labels.size()); ++i) {
       if (!std::regex_match(labels[i], label_re)) {
-        throw AxisError(origin + ": axis " + name + " = \"" + labels[i] + "\": a value label is [A-Za-z0-9_.+-]+");
+        throw AxisError(origin + ": axis " + name + " = \"" + labels[i] + "\": a value has no blanks, commas or quotes");
       }
       if (!seen.insert(labels[i]).second) throw AxisError(origin + ": axis " + name + " = " + labels[i] + ": given twice");
       const std::string at = origin + ": axis " + name + " = " + labels[i];
+      std::vector<Assignment> as = fixed;
+      Resolved r;
       try {
-        std::vector<Assignment> as = fixed;
         for (auto& x : level_assignments(a, i)) as.push_back(x);
-        validate(resolve(base, as, base_dir, models), at);
+        r = resolve(base, as, base_dir, models);
       } catch (const AxisError& ex) {
-        const std::string what = ex.what();
-        throw AxisError(what.rfind(at, 0) == 0 ? what : at + ": " + what);
+        throw AxisError(at + ": " + ex.what());
+      }
+      try {
+        validate(r, at);
+      } catch (const AxisError& ex) {
+        refused_alone[{k, i}] = ex.what();
       }
     }
   }
@@ -387,7 +395,16 @@ Design make_design(const Experiment& input, const std::string& origin, const std
       Resolved res = resolve(base, as, base_dir, models);
       res.scenario.set_seed(base.seed() + static_cast<std::uint64_t>(r));
       p.seed = res.scenario.seed();
-      validate(res, origin + ": point " + p.id + " (" + describe(axes) + ")");
+      try {
+        validate(res, origin + ": point " + p.id + " (" + describe(axes) + ")");
+      } catch (const AxisError&) {
+        // A value the scenario refuses on its own is named alone; otherwise the combination is.
+        for (int k = 0; k < e.axes_size(); ++k) {
+          const auto it = refused_alone.find({k, level[k]});
+          if (it != refused_alone.end()) throw AxisError(it->second);
+        }
+        throw;
+      }
       p.scenario = res.scenario;
       p.model_text = res.model_changed ? print(res.model) : "";
       if (const scenario::Phase* t = train_phase(p.scenario, origin)) {

@@ -77,7 +77,9 @@ std::string duration_text(double s) {
 }
 
 std::vector<std::string> run_argv(const RunConfig& c, const std::string& scenario_file) {
-  return {c.run_program, "--scenario", scenario_file, "--no-plots"};
+  std::vector<std::string> argv{c.run_program, "--scenario", scenario_file};
+  if (!c.point_plots) argv.push_back("--no-plots");
+  return argv;
 }
 
 // The error of a finished softloop-run: its summary's, else the tail of its output.

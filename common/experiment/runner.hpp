@@ -28,6 +28,7 @@ struct RunConfig {
   std::string cache_dir;               // trainings; "" = RESULTS/training
   std::string run_program;             // softloop-run
   int jobs = 1;                        // points run at once
+  bool point_plots = false;            // softloop-run's own plots in every point's folder (deploy/plot.py)
   int shard = 0, shards = 1;           // run only the points with index % shards == shard
   std::string command;                 // the command that reproduces the experiment (report.md)
   std::ostream* progress = nullptr;    // progress lines

@@ -28,7 +28,7 @@ struct Options {
   std::vector<std::string> vary, set, metrics;
   int repeats = 0;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  bool quick = false, no_plots = false;
+  bool quick = false, no_plots = false, point_plots = false;
 };
 
 void add_design_options(CLI::App* c, Options& o) {
@@ -43,6 +43,7 @@ void add_design_options(CLI::App* c, Options& o) {
   c->add_option("--cache-dir", o.cache_dir, "trainings cache, may be shared by experiments (default RESULTS/training)");
   c->add_flag("--quick", o.quick, "the file's quick variant (small grid, short training)");
   c->add_option("--shard", o.shard, "K/N: only the points with index % N == K (split across machines)");
+  c->add_flag("--point-plots", o.point_plots, "softloop-run's plots (path, error, tensions) in every point's folder");
   c->add_option("--bin-dir", o.bin_dir, "folder of softloop-run (default: this program's folder)");
 }
 
@@ -138,6 +139,7 @@ int main(int argc, char** argv) {
     const std::string bin = o.bin_dir.empty() ? fs::read_symlink("/proc/self/exe").parent_path().string() : o.bin_dir;
     c.run_program = (fs::path(bin) / "softloop-run").string();
     c.jobs = o.jobs;
+    c.point_plots = o.point_plots;
     if (plan->parsed()) {
       const auto [train, points] = experiment::plan_experiment(d, c);
       const std::string results = fs::absolute(c.results_dir).string();

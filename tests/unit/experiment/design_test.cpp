@@ -1,7 +1,9 @@
 // The axis parser and resolver: every kind of path, every refusal, the grid, seeds and training keys.
 #include "experiment/design.hpp"
 
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -89,7 +91,7 @@ TEST_F(DesignTest, PhasePathsByNameIndexAndWildcard) {
 
 TEST_F(DesignTest, WildcardOverProcessesAndTopLevelFields) {
   // every process' rate, and the macro step the 400 Hz period needs
-  const Design d = make({"defaults.*.rate_hz=50,400", "time.macro_step_s=0.0025"});
+  const Design d = make({"time.macro_step_s=0.0025", "defaults.*.rate_hz=50,400"});
   const auto p = eff(d.points[1], 1);
   for (double r : {p.physics().rate_hz(), p.sensing().rate_hz(), p.trainer().rate_hz(), p.controller().rate_hz(),
                    p.planner().rate_hz()}) {
@@ -100,12 +102,17 @@ TEST_F(DesignTest, WildcardOverProcessesAndTopLevelFields) {
 }
 
 TEST_F(DesignTest, RepeatedScalarByIndexAndFileValuesFromTheBaseFolder) {
-  dir.file("arm2.pbtxt", "");
+  std::ifstream in(kArm);
+  std::stringstream arm;
+  arm << in.rdbuf();
+  dir.file("plants/arm2.pbtxt", arm.str());
   Design d = make({"defaults.controller.launch.extra_args.1=c,d"});
   EXPECT_EQ(eff(d.points[1], 1).controller().launch().extra_args(1), "d");
   EXPECT_EQ(eff(d.points[1], 1).controller().launch().extra_args(0), "--a");
-  d = make({"defaults.physics.model_file=" + kArm});
-  EXPECT_EQ(eff(d.points[0], 1).physics().model_file(), kArm);
+  // a relative file value is a path from the experiment's folder
+  d = make({"phases.closed_loop.physics.model_file=plants/arm2.pbtxt"});
+  EXPECT_EQ(eff(d.points[0], 1).physics().model_file(), (dir.path / "plants" / "arm2.pbtxt").string());
+  EXPECT_EQ(d.points[0].axes[0].second, "plants/arm2.pbtxt");
 }
 
 TEST_F(DesignTest, ModelPathsByIndexWildcardAndFactor) {
@@ -238,9 +245,17 @@ TEST_F(DesignTest, ValuesTheScenarioOrTheModelRejectAreRefusedBeforeAnythingRuns
   EXPECT_NE(e.find("density"), std::string::npos) << e;
   e = refusal({"robot_model=missing.pbtxt"});
   EXPECT_NE(e.find("axis robot_model = missing.pbtxt: "), std::string::npos) << e;
-  // a combination the scenario refuses though each value alone passes: 400 Hz needs a 2.5 ms macro step
+  // 400 Hz needs a 2.5 ms macro step: with the macro step an axis too, the combination that breaks is named
+  // (the value the base scenario refuses alone, with the reason)
   e = refusal({"defaults.*.rate_hz=100,400", "time.macro_step_s=0.01,0.0025"});
-  EXPECT_NE(e.find("point p0002-r0 (defaults.*.rate_hz = 400, time.macro_step_s = 0.01)"), std::string::npos) << e;
+  EXPECT_NE(e.find("e.pbtxt: axis defaults.*.rate_hz = 400: phases[0].processes.physics.rate_hz = 400: the period 1/rate "
+                   "must be a whole multiple of time.macro_step_s = 0.01 s"),
+            std::string::npos) << e;
+  // a value the base scenario refuses alone is named, whichever point first meets it
+  e = refusal({"defaults.sensing.rate_hz=100,50", "time.macro_step_s=0.01,0.04"});
+  EXPECT_NE(e.find("e.pbtxt: axis time.macro_step_s = 0.04: "), std::string::npos) << e;
+  e = refusal({"defaults.*.rate_hz=100,400", "time.macro_step_s=0.0025,0.00125"});
+  EXPECT_EQ(e, "");  // every combination valid, though 400 Hz alone is not on the base's 10 ms grid
 }
 
 TEST_F(DesignTest, MalformedExperimentsAreRefused) {

@@ -139,7 +139,7 @@ TEST_F(ScenarioTest, TrainedModelsStandInForTheTrainPhase) {
   o.bin_dir = "/bin";
   const std::string lines = print_commands(s, o);
   EXPECT_EQ(lines.find("t physics"), std::string::npos) << lines;  // the TRAIN phase does not run
-  EXPECT_NE(lines.find("--model " + (dir.path / "m" / "forward2.pb").string()), std::string::npos) << lines;
+  EXPECT_NE(lines.find("--model " + (dir.path / "m" / "inverse.pb").string()), std::string::npos) << lines;  // the builtin law: paper
   EXPECT_NE(lines.find("--workspace " + (dir.path / "m" / "dataset.pb").string()), std::string::npos) << lines;
 }
 

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Usage: studies_test.sh SOFTLOOP_EXPERIMENT SOURCE_DIR
+# The --quick variant of every study in deploy/experiments/ on the real processes (DDS, private domains), one
+# after the other with one shared training cache: the first trains once, the others train nothing. Checks that
+# every point finished, that the results, plots and report exist, and the physically expected direction of the
+# rate x latency x noise sweep: more loop latency, larger closed-loop error. (Every point's softloop-run checks
+# that nothing of its phases is left running or in /dev/shm, and fails the point otherwise.)
+set -u
+exp=$1 src=$2
+dir=$(mktemp -d "/tmp/softloop-studies-XXXXXX")
+fail() { echo "studies.quick: FAIL: $*" >&2; tail -30 "$dir"/out* 2>/dev/null; exit 1; }
+cleanup() { rm -rf "$dir"; }
+trap cleanup EXIT
+py=/usr/bin/python3
+trainings=0
+for study in "$src"/deploy/experiments/*.pbtxt; do
+  name=$(basename "$study" .pbtxt)
+  "$exp" run "$study" --quick --jobs 2 --results-dir "$dir/$name" --cache-dir "$dir/cache" >"$dir/out-$name" 2>&1 \
+    || fail "$name --quick: exit $?"
+  "$py" - "$dir/$name" <<'EOP' || fail "$name: results"
+import json, os, sys
+d = sys.argv[1]
+r = json.load(open(os.path.join(d, "experiment.json")))
+assert r["ok"] and r["points_done"] == r["points_total"] > 0, (r["points_done"], r["points_total"])
+assert os.path.getsize(os.path.join(d, "results.csv")) > 0
+assert r["plots"] and all(os.path.exists(os.path.join(d, p)) for p in r["plots"]), r.get("plot_error")
+assert "--quick" in open(os.path.join(d, "report.md")).read()
+print(r["trainings_run"])
+EOP
+  n=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1]))['trainings_run'])" "$dir/$name/experiment.json")
+  trainings=$((trainings + n))
+done
+[ "$trainings" = 1 ] || fail "the quick studies trained $trainings times; one shared training expected"
+# more latency, larger closed-loop error, at every noise level
+"$py" - "$dir/rate-latency-noise/results.csv" <<'EOP' || fail "latency direction"
+import csv, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["phase"] == "closed_loop" and r["ok"] == "1"]
+rms = {(r["latency_each_s"], r["noise_sigma_m"]): float(r["rms_error_m"]) for r in rows}
+for noise in ("0", "0.001"):
+    lo, hi = rms[("0", noise)], rms[("0.025", noise)]
+    print(f"noise {noise}: closed-loop RMS {lo * 1e3:.3f} mm without latency, {hi * 1e3:.3f} mm with 50 ms")
+    assert hi > 1.2 * lo, (noise, lo, hi)
+EOP
+left=$(pgrep -f -- "$dir" || true)
+[ -z "$left" ] || fail "processes left running: $left"
+echo "studies.quick: ok"
