@@ -231,6 +231,7 @@ Experiment with_quick(const Experiment& e) {
   }
   for (const auto& s : e.quick().set()) q.add_set(s);
   if (e.quick().has_repeats()) q.set_repeats(e.quick().repeats());
+  if (e.quick().has_evaluation()) *q.mutable_evaluation() = e.quick().evaluation();
   return q;
 }
 
@@ -310,9 +311,19 @@ Design make_design(const Experiment& input, const std::string& origin, const std
     throw AxisError(origin + ": scenario: " + ex.what());
   }
   const scenario::Phase* train = train_phase(base, origin);
-  (void)train;
 
   std::map<std::string, config::RodModel> models;
+  static const std::regex input_re("[a-z0-9_]+");
+  static const std::set<std::string> kinds{"forward1", "forward2", "inverse", "inverse2"};
+  for (const auto& m : e.evaluation().models()) {
+    if (!kinds.count(m)) throw AxisError(origin + ": evaluation.models = \"" + m + "\": must be forward1, forward2, inverse or inverse2");
+  }
+  for (const auto& in : e.evaluation().inputs()) {
+    if (!std::regex_match(in.name(), input_re)) throw AxisError(origin + ": evaluation.inputs.name = \"" + in.name() + "\": must match [a-z0-9_]+");
+  }
+  if (e.evaluation().inputs_size() > 0 && !train) {
+    throw AxisError(origin + ": evaluation: the scenario has no TRAIN phase, so there are no models to evaluate");
+  }
   // The fixed assignments, each checked on its own.
   std::vector<Assignment> fixed;
   for (const auto& text : e.set()) {

@@ -125,6 +125,13 @@ bool run_ok(const std::string& dir) {
 
 void refresh_statuses(ExperimentRecord& rec, const std::string& results_dir) {
   for (auto& t : *rec.mutable_trainings()) {
+    if (!t.eval_dir().empty()) {
+      if (fs::exists(fs::path(under(results_dir, t.eval_dir())) / "done")) {
+        t.set_eval_status("done");
+      } else if (t.eval_status() == "done") {
+        t.set_eval_status("pending");
+      }
+    }
     if (run_ok(under(results_dir, t.dir()))) {
       if (t.status() != "trained") t.set_status("cached");
     } else if (t.status() == "cached" || t.status() == "trained") {
@@ -167,6 +174,7 @@ Table results_table(const ExperimentRecord& rec, const std::string& results_dir)
     const PointRecord* point;
     std::string phase;
     run_summary::PhaseSummary summary;
+    const std::map<std::string, std::string>* numbers;  // evaluation rows: softloop-learn's numbers
   };
   std::vector<Row> rows;
   std::map<std::string, RunResult> trainings;
@@ -178,6 +186,46 @@ Table results_table(const ExperimentRecord& rec, const std::string& results_dir)
       } catch (const std::exception&) {
       }
     }
+  }
+  // Experiment.evaluation: per training, one row per input x model (and the first-order physics), the numbers of
+  // softloop-learn's JSON line.
+  struct EvalRow {
+    std::string phase;
+    std::map<std::string, std::string> numbers;
+    bool ok = false;
+  };
+  std::map<std::string, std::vector<EvalRow>> evals;
+  std::vector<std::string> eval_columns;
+  for (const auto& tr : rec.trainings()) {
+    if (tr.eval_dir().empty() || tr.eval_status() != "done") continue;
+    const fs::path d = under(results_dir, tr.eval_dir());
+    std::vector<std::pair<std::string, std::string>> files;  // phase, json file
+    for (const auto& in : rec.evaluation().inputs()) {
+      for (const auto& m : rec.evaluation().models()) files.emplace_back("eval_" + in.name() + "_" + m, in.name() + "-" + m + ".json");
+      if (in.first_order_physics()) files.emplace_back("eval_" + in.name() + "_physics1", in.name() + "-physics1.json");
+    }
+    for (const auto& [phase, file] : files) {
+      EvalRow row{phase, {}, false};
+      pb::Struct json;
+      std::string text;
+      try {
+        text = read_text((d / file).string());
+      } catch (const std::exception&) {
+      }
+      if (!text.empty() && pb::util::JsonStringToMessage(text, &json).ok()) {
+        row.ok = true;
+        for (const auto& [k, v] : json.fields()) {
+          if (v.kind_case() != pb::Value::kNumberValue) continue;
+          row.numbers[k] = app::number(v.number_value());
+          if (std::find(eval_columns.begin(), eval_columns.end(), k) == eval_columns.end()) eval_columns.push_back(k);
+        }
+      }
+      evals[tr.key()].push_back(row);
+    }
+  }
+  std::sort(eval_columns.begin(), eval_columns.end());
+  for (const auto& c : eval_columns) {
+    if (std::find(t.header.begin(), t.header.end(), c) == t.header.end()) t.header.push_back(c);
   }
   std::set<std::string> counters;
   for (const auto& p : rec.points()) {
@@ -205,7 +253,15 @@ Table results_table(const ExperimentRecord& rec, const std::string& results_dir)
       for (const auto& [proc, ps] : s.processes()) {
         for (const auto& [c, v] : ps.report().counters()) counters.insert(proc + "." + c);
       }
-      rows.push_back({&p, name, s});
+      rows.push_back({&p, name, s, nullptr});
+    }
+    if (evals.count(p.training())) {
+      for (const auto& e : evals.at(p.training())) {
+        run_summary::PhaseSummary s;
+        s.set_kind("EVAL");
+        s.set_ok(e.ok);
+        rows.push_back({&p, e.phase, s, &e.numbers});
+      }
     }
   }
   for (const auto& c : counters) t.header.push_back(c);
@@ -219,6 +275,11 @@ Table results_table(const ExperimentRecord& rec, const std::string& results_dir)
     cells.push_back(r.summary.kind());
     cells.push_back(r.summary.ok() ? "1" : "0");
     for (const auto* f : metrics) cells.push_back(metric_cell(r.summary, f));
+    for (const auto& c : eval_columns) {
+      if (std::find(metrics.begin(), metrics.end(), run_summary::PhaseSummary::descriptor()->FindFieldByName(c)) != metrics.end()) continue;
+      const auto it = r.numbers ? r.numbers->find(c) : std::map<std::string, std::string>::const_iterator();
+      cells.push_back(r.numbers && it != r.numbers->end() ? it->second : "");
+    }
     for (const auto& c : counters) {
       const auto dot = c.find('.');
       const auto proc = r.summary.processes().find(c.substr(0, dot));
@@ -414,6 +475,7 @@ ExperimentRecord merge_records(const std::vector<std::string>& dirs, const std::
     for (TrainingRecord t : rec.trainings()) {
       t.set_dir(rebase(dirs[k], t.dir()));
       t.set_models_dir(rebase(dirs[k], t.models_dir()));
+      if (!t.eval_dir().empty()) t.set_eval_dir(rebase(dirs[k], t.eval_dir()));
       const auto it = tindex.find(t.key());
       const bool done = t.status() == "cached" || t.status() == "trained";
       if (it == tindex.end()) {

@@ -15,8 +15,10 @@
 #include <google/protobuf/text_format.h>
 
 #include "app/atomic_file.hpp"
+#include "app/number.hpp"
 #include "app/shutdown.hpp"
 #include "orchestrate/commands.hpp"
+#include "orchestrate/scenario.hpp"
 #include "orchestrate/supervisor.hpp"
 
 namespace softloop::experiment {
@@ -101,6 +103,36 @@ std::string failure(const std::string& run_dir, const std::string& log, const or
   return error;
 }
 
+// The offline evaluation of one training's models: held-out inputs recorded by softloop-learn on the training's
+// robot model at its rate, each model's `softloop-learn eval` on each (and the first-order physics' compare), one
+// JSON line per file; `done` last. Runs in its own folder.
+std::string eval_script(const Evaluation& ev, const RunConfig& c, const scenario::Scenario& training,
+                        const std::string& phase) {
+  const scenario::Processes p = orchestrate::effective_processes(training, training.phases(0));
+  const std::string models = orchestrate::PhaseFiles::models_dir((fs::path(training.results_dir()) / phase).string());
+  const std::string L = command_line({c.learn_program}), M = command_line({training.robot_model()});
+  const std::string rate = app::number(p.trainer().rate_hz());
+  std::string sh = "#!/bin/sh\n# softloop-experiment: offline evaluation of the models in " + models +
+                   " (Experiment.evaluation); generated.\nset -e\ncd \"$(dirname \"$0\")\"\nrm -f done\n";
+  for (const auto& in : ev.inputs()) {
+    std::string args;
+    for (const auto& a : in.babble_args()) args += " " + command_line({a});
+    sh += L + " babble --model " + M + " --rate " + rate + args + " --out " + in.name() + ".pb > " + in.name() +
+          ".babble.log 2>&1\n";
+    for (const auto& m : ev.models()) {
+      sh += L + " eval --model " + command_line({orchestrate::PhaseFiles::model(models, m)}) + " --data " + in.name() +
+            ".pb 2> " + in.name() + "-" + m + ".log | tail -n 1 > " + in.name() + "-" + m + ".json\n";
+    }
+    if (in.first_order_physics()) {
+      sh += L + " babble --model " + M + " --rate " + rate + args + " --dynamics first_order --out " + in.name() +
+            "-physics1.pb > " + in.name() + "-physics1.babble.log 2>&1\n";
+      sh += L + " compare --data " + in.name() + "-physics1.pb --reference " + in.name() + ".pb 2> " + in.name() +
+            "-physics1.log | tail -n 1 > " + in.name() + "-physics1.json\n";
+    }
+  }
+  return sh + "touch done\n";
+}
+
 }  // namespace
 
 ExperimentRecord prepare(const Design& d, const RunConfig& c) {
@@ -125,6 +157,7 @@ ExperimentRecord prepare(const Design& d, const RunConfig& c) {
     for (const auto& v : axis_labels(a)) ar->add_values(v);
     ar->set_factor(a.factor());
   }
+  *rec.mutable_evaluation() = e.evaluation();
   for (const auto& [key, t] : d.trainings) {
     const std::string dir = (fs::path(cache) / key).string();
     scenario::Scenario s = t.scenario;
@@ -141,6 +174,13 @@ ExperimentRecord prepare(const Design& d, const RunConfig& c) {
     tr->set_dir(rel((fs::path(dir) / "run").string(), results));
     tr->set_models_dir(rel(orchestrate::PhaseFiles::models_dir((fs::path(dir) / "run" / t.phase).string()), results));
     tr->set_status("pending");
+    if (e.evaluation().inputs_size() > 0) {
+      const std::string script = eval_script(e.evaluation(), c, s, t.phase);
+      const fs::path eval_dir = fs::path(dir) / ("eval-" + short_hash(script));
+      write_if_changed((eval_dir / "eval.sh").string(), script);
+      tr->set_eval_dir(rel(eval_dir.string(), results));
+      tr->set_eval_status(fs::exists(eval_dir / "done") ? "done" : "pending");
+    }
   }
   for (const Point& p : d.points) {
     const fs::path dir = fs::path(results) / "points" / p.id;
@@ -195,9 +235,11 @@ RunOutcome run_experiment(const Design& d, const RunConfig& c) {
   for (int i = 0; i < rec.trainings_size(); ++i) training_at[rec.trainings(i).key()] = i;
 
   // What this invocation runs: the trainings its pending points need, then the points.
+  enum class Kind { training, evaluation, point };
   struct Task {
-    bool training;
-    int at;  // index into trainings or points
+    Kind kind;
+    int at;  // index into trainings (training, evaluation) or points
+    bool training_like() const { return kind != Kind::point; }
   };
   std::deque<Task> todo;
   std::set<std::string> needed;
@@ -205,17 +247,18 @@ RunOutcome run_experiment(const Design& d, const RunConfig& c) {
     const PointRecord& p = rec.points(i);
     if (static_cast<int>(p.index() % static_cast<std::uint32_t>(c.shards)) != c.shard) continue;
     if (p.status() != "pending") continue;
-    todo.push_back({false, i});
+    todo.push_back({Kind::point, i});
     if (!p.training().empty()) needed.insert(p.training());
   }
+  const std::size_t planned_points = todo.size();
   for (const auto& key : needed) {
-    if (rec.trainings(training_at[key]).status() == "pending") todo.push_front({true, training_at[key]});
+    const TrainingRecord& t = rec.trainings(training_at[key]);
+    if (t.status() == "pending") {
+      todo.push_front({Kind::training, training_at[key]});
+    } else if (t.eval_status() == "pending") {
+      todo.push_front({Kind::evaluation, training_at[key]});
+    }
   }
-  const std::size_t planned_points = todo.size() - [&] {
-    std::size_t n = 0;
-    for (const auto& t : todo) n += t.training;
-    return n;
-  }();
 
   orchestrate::ProcessGroup group;
   struct Running {
@@ -241,8 +284,8 @@ RunOutcome run_experiment(const Design& d, const RunConfig& c) {
     last_progress = Clock::now();
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     std::size_t trainings_left = 0;
-    for (const auto& t : todo) trainings_left += t.training;
-    for (const auto& r : running) trainings_left += r.task.training;
+    for (const auto& t : todo) trainings_left += t.kind == Kind::training;
+    for (const auto& r : running) trainings_left += r.task.kind == Kind::training;
     const std::size_t points_left = planned_points - points_finished;
     const double per_point = points_finished ? point_wall_sum / points_finished : 0;
     const double per_training = trainings_finished ? training_wall_sum / trainings_finished : 0;
@@ -275,7 +318,7 @@ RunOutcome run_experiment(const Design& d, const RunConfig& c) {
       if (slot_busy[slot]) continue;
       auto it = todo.begin();
       for (; it != todo.end(); ++it) {
-        if (it->training) break;
+        if (it->training_like()) break;
         const PointRecord& p = rec.points(it->at);
         if (p.training().empty()) break;
         const std::string& st = rec.trainings(training_at[p.training()]).status();
@@ -285,7 +328,13 @@ RunOutcome run_experiment(const Design& d, const RunConfig& c) {
       const Task task = *it;
       todo.erase(it);
       std::string name, scenario_file, log;
-      if (task.training) {
+      std::vector<std::string> argv;
+      if (task.kind == Kind::evaluation) {
+        TrainingRecord& t = *rec.mutable_trainings(task.at);
+        name = "evaluation " + t.key();
+        argv = {"/bin/sh", (fs::path(results) / t.eval_dir() / "eval.sh").string()};
+        log = (fs::path(results) / t.eval_dir() / "eval.log").string();
+      } else if (task.kind == Kind::training) {
         TrainingRecord& t = *rec.mutable_trainings(task.at);
         name = "training " + t.key();
         const fs::path dir = fs::path(results) / t.dir();
@@ -306,8 +355,10 @@ RunOutcome run_experiment(const Design& d, const RunConfig& c) {
         scenario_file = (fs::path(results) / p.scenario()).string();
         log = (fs::path(results) / p.log()).string();
       }
-      std::vector<std::string> argv = run_argv(c, scenario_file);
-      argv.insert(argv.end(), {"--domain", std::to_string((domain_base + slot) % 233)});
+      if (task.kind != Kind::evaluation) {
+        argv = run_argv(c, scenario_file);
+        argv.insert(argv.end(), {"--domain", std::to_string((domain_base + slot) % 233)});
+      }
       try {
         group.start({name, argv, log});
         slot_busy[slot] = true;
@@ -321,13 +372,26 @@ RunOutcome run_experiment(const Design& d, const RunConfig& c) {
       const auto r = std::find_if(running.begin(), running.end(), [&](const Running& x) { return x.name == st.name; });
       if (r == running.end()) continue;
       const double wall = std::chrono::duration<double>(Clock::now() - r->start).count();
-      if (r->task.training) {
+      if (r->task.kind == Kind::evaluation) {
+        TrainingRecord& t = *rec.mutable_trainings(r->task.at);
+        const fs::path eval_dir = fs::path(results) / t.eval_dir();
+        if (st.succeeded() && fs::exists(eval_dir / "done")) {
+          t.set_eval_status("done");
+        } else {
+          t.set_eval_status("failed");
+          t.set_error("evaluation " + st.describe() + "; log " + (eval_dir / "eval.log").string() + "\n" +
+                      orchestrate::tail_of_file((eval_dir / "eval.log").string(), 6));
+          if (c.progress) *c.progress << "[experiment] evaluation of training " << t.key() << " failed; log "
+                                      << (eval_dir / "eval.log").string() << std::endl;
+        }
+      } else if (r->task.kind == Kind::training) {
         TrainingRecord& t = *rec.mutable_trainings(r->task.at);
         const std::string dir = (fs::path(results) / t.dir()).string();
         t.set_wall_seconds(wall);
         if (st.succeeded() && run_ok(dir)) {
           t.set_status("trained");
           rec.set_trainings_run(rec.trainings_run() + 1);
+          if (t.eval_status() == "pending") todo.push_front({Kind::evaluation, r->task.at});
         } else {
           t.set_status("failed");
           t.set_error(failure(dir, (fs::path(dir).parent_path() / "softloop-run.log").string(), st));
@@ -363,8 +427,10 @@ RunOutcome run_experiment(const Design& d, const RunConfig& c) {
   if (interrupted) {
     group.stop_all(std::chrono::milliseconds(static_cast<long>(c.stop_grace_s * 1000)));
     for (const auto& r : running) {
-      if (r.task.training) {
+      if (r.task.kind == Kind::training) {
         rec.mutable_trainings(r.task.at)->set_status("pending");
+      } else if (r.task.kind == Kind::evaluation) {
+        rec.mutable_trainings(r.task.at)->set_eval_status("pending");
       } else {
         rec.mutable_points(r.task.at)->set_status("interrupted");
       }
@@ -373,7 +439,9 @@ RunOutcome run_experiment(const Design& d, const RunConfig& c) {
   }
   refresh_statuses(rec, results);
   rec.set_wall_seconds(std::chrono::duration<double>(Clock::now() - t0).count());
-  rec.set_ok(!interrupted && rec.points_failed() == 0 && rec.points_done() == rec.points_total());
+  bool evaluated = true;
+  for (const auto& t : rec.trainings()) evaluated = evaluated && (t.eval_dir().empty() || t.eval_status() == "done");
+  rec.set_ok(!interrupted && evaluated && rec.points_failed() == 0 && rec.points_done() == rec.points_total());
   write_results(rec, results, c.report);
   out.interrupted = interrupted;
   return out;
@@ -396,7 +464,13 @@ std::pair<std::string, std::string> plan_experiment(const Design& d, const RunCo
     if (!needed.count(t.key()) || t.status() != "pending") continue;
     const fs::path dir = (fs::path(results) / t.dir()).parent_path();
     train += command_line(run_argv(c, (dir / "scenario.pbtxt").string())) + " > " +
-             command_line({(dir / "softloop-run.log").string()}) + " 2>&1\n";
+             command_line({(dir / "softloop-run.log").string()}) + " 2>&1";
+    if (!t.eval_dir().empty()) {
+      const fs::path e = fs::path(results) / t.eval_dir();
+      train += " && /bin/sh " + command_line({(e / "eval.sh").string()}) + " > " + command_line({(e / "eval.log").string()}) +
+               " 2>&1";
+    }
+    train += "\n";
   }
   const std::string jobs = (fs::path(results) / "jobs").string();
   fs::create_directories(jobs);

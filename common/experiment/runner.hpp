@@ -11,6 +11,7 @@
 //   points/<id>/softloop-run.log   softloop-run's own output
 //   models/<hash>.pbtxt            robot models changed by model.* axes
 //   <cache>/<key>/scenario.pbtxt, run/, softloop-run.log   one training (default cache: training/)
+//   <cache>/<key>/eval-<hash>/eval.sh, eval.log, *.json    its offline evaluation (Experiment.evaluation)
 //   jobs/train.jobs, jobs/points.jobs   (plan) one shell command per line
 
 #include <iosfwd>
@@ -27,6 +28,7 @@ struct RunConfig {
   std::string results_dir;             // absolute or relative to the current folder
   std::string cache_dir;               // trainings; "" = RESULTS/training
   std::string run_program;             // softloop-run
+  std::string learn_program;           // softloop-learn (Experiment.evaluation)
   int jobs = 1;                        // points run at once
   bool point_plots = false;            // softloop-run's own plots in every point's folder (deploy/plot.py)
   int shard = 0, shards = 1;           // run only the points with index % shards == shard

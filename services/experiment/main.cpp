@@ -138,6 +138,7 @@ int main(int argc, char** argv) {
     c.cache_dir = o.cache_dir;
     const std::string bin = o.bin_dir.empty() ? fs::read_symlink("/proc/self/exe").parent_path().string() : o.bin_dir;
     c.run_program = (fs::path(bin) / "softloop-run").string();
+    c.learn_program = (fs::path(bin) / "softloop-learn").string();
     c.jobs = o.jobs;
     c.point_plots = o.point_plots;
     if (plan->parsed()) {

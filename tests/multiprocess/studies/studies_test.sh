@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Usage: studies_test.sh SOFTLOOP_EXPERIMENT SOURCE_DIR
 # The --quick variant of every study in deploy/experiments/ on the real processes (DDS, private domains), one
-# after the other with one shared training cache: the first trains once, the others train nothing. Checks that
+# after the other with one shared training cache: the first tracking study trains once, the other two train
+# nothing; the model studies train one arm each and evaluate its models offline. Checks that
 # every point finished, that the results, plots and report exist, and the physically expected direction of the
 # rate x latency x noise sweep: more loop latency, larger closed-loop error. (Every point's softloop-run checks
 # that nothing of its phases is left running or in /dev/shm, and fails the point otherwise.)
@@ -28,9 +29,20 @@ assert "--quick" in open(os.path.join(d, "report.md")).read()
 print(r["trainings_run"])
 EOP
   n=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1]))['trainings_run'])" "$dir/$name/experiment.json")
-  trainings=$((trainings + n))
+  case $name in laws|tracking|rate-latency-noise) trainings=$((trainings + n)) ;; esac
 done
-[ "$trainings" = 1 ] || fail "the quick studies trained $trainings times; one shared training expected"
+# the three tracking studies run on the same base scenario and quick training: one training for all of them
+[ "$trainings" = 1 ] || fail "the quick tracking studies trained $trainings times; one shared training expected"
+# the model studies: forward1 and forward2 evaluated on held-out babbling of every arm
+for name in learning density-viscosity arms; do
+  "$py" - "$dir/$name/results.csv" <<'EOP' || fail "$name: evaluation rows"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+for kind in ("forward1", "forward2"):
+    ev = [r for r in rows if r["phase"] == "eval_babble_" + kind]
+    assert ev and all(r["ok"] == "1" and float(r["free_run_rss_m"]) > 0 for r in ev), (kind, ev)
+EOP
+done
 # more latency, larger closed-loop error, at every noise level
 "$py" - "$dir/rate-latency-noise/results.csv" <<'EOP' || fail "latency direction"
 import csv, sys
