@@ -7,7 +7,7 @@ Reads RESULTS_DIR/experiment.json (axes, metrics) and RESULTS_DIR/results.csv, a
                           the other axes (up to 12 lines), mean over the repeats with their min-max spread
   METRIC-AXIS1-AXIS2.png  with two or more axes: a heat map of the mean over the first two axes, one panel per
                           phase (and per value of the further axes, up to 12 panels)
-Only rows of successful phases (ok = 1) with the metric set count; TRAIN phases are left out of the plots.
+Only rows of successful phases (ok = 1) with the metric set count; training phases are left out of the plots.
 """
 import csv
 import itertools
@@ -37,7 +37,7 @@ def main():
     rec = json.load(open(os.path.join(out, "experiment.json")))
     axes = [(a["name"], a["values"]) for a in rec["axes"]]
     metrics = rec.get("metrics") or ["rms_error_m"]
-    rows = [r for r in csv.DictReader(open(os.path.join(out, "results.csv"))) if r["ok"] == "1" and r["kind"] != "TRAIN"]
+    rows = [r for r in csv.DictReader(open(os.path.join(out, "results.csv"))) if r["ok"] == "1" and r["kind"] != "train"]
     os.makedirs(os.path.join(out, "plots"), exist_ok=True)
     phases = list(dict.fromkeys(r["phase"] for r in rows))
     safe = lambda s: "".join(c if c.isalnum() or c in "-_." else "_" for c in s)

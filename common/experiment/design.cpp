@@ -419,8 +419,8 @@ Design make_design(const Experiment& input, const std::string& origin, const std
       p.scenario = res.scenario;
       p.model_text = res.model_changed ? print(res.model) : "";
       if (const scenario::Phase* t = train_phase(p.scenario, origin)) {
-        const std::string model_text =
-            res.model_changed ? p.model_text : read_text(p.scenario.robot_model(), "robot_model");
+        // The model as parsed and printed: an arm scaled by x1 is the base arm, and trains once with it.
+        const std::string model_text = print(res.model);
         p.training_key = short_hash(training_text(p.scenario, *t, model_text));
         if (!d.trainings.count(p.training_key)) {
           Training tr;

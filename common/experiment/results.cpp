@@ -258,7 +258,7 @@ Table results_table(const ExperimentRecord& rec, const std::string& results_dir)
     if (evals.count(p.training())) {
       for (const auto& e : evals.at(p.training())) {
         run_summary::PhaseSummary s;
-        s.set_kind("EVAL");
+        s.set_kind("eval");
         s.set_ok(e.ok);
         rows.push_back({&p, e.phase, s, &e.numbers});
       }
@@ -374,6 +374,9 @@ std::string report_markdown(const ExperimentRecord& rec, const Table& t) {
   }
   for (const auto& key : order) {
     if (keys[key].back().empty()) continue;  // a failed run without phases
+    bool any = ok_count[key] == 0;  // a failed phase keeps its row
+    for (const auto& m : metrics) any = any || !values[key][m].empty();
+    if (!any) continue;  // a phase without these metrics (the training, for tracking errors)
     md << "| ";
     for (const auto& k : keys[key]) md << k << " | ";
     for (const auto& m : metrics) {

@@ -62,8 +62,8 @@ std::string cache_dir(const RunConfig& c) {
 }
 
 std::string header(const Design& d) {
-  return "# softloop-experiment point of \"" + d.experiment.name() + "\" (" + d.origin +
-         "); generated, do not edit. Schema: idl/scenario.proto.\n";
+  return "# A point of the experiment \"" + d.experiment.name() +
+         "\", written by softloop-experiment. Schema: idl/scenario.proto.\n";
 }
 
 std::string duration_text(double s) {

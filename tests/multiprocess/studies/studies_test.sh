@@ -26,13 +26,16 @@ assert r["ok"] and r["points_done"] == r["points_total"] > 0, (r["points_done"],
 assert os.path.getsize(os.path.join(d, "results.csv")) > 0
 assert r["plots"] and all(os.path.exists(os.path.join(d, p)) for p in r["plots"]), r.get("plot_error")
 assert "--quick" in open(os.path.join(d, "report.md")).read()
-print(r["trainings_run"])
 EOP
   n=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1]))['trainings_run'])" "$dir/$name/experiment.json")
-  case $name in laws|tracking|rate-latency-noise) trainings=$((trainings + n)) ;; esac
+  trainings=$((trainings + n))
+  echo "$name: $n trainings run"
+  # the single-section arm with the quick training settings was trained by an earlier study (in name order)
+  case $name in laws|learning|rate-latency-noise|tracking) [ "$n" = 0 ] || fail "$name trained $n times; the cache has its training" ;; esac
 done
-# the three tracking studies run on the same base scenario and quick training: one training for all of them
-[ "$trainings" = 1 ] || fail "the quick tracking studies trained $trainings times; one shared training expected"
+# nothing trained twice: 2 four-section arms, the single-section arm, and its density x2
+[ "$trainings" = "$(ls "$dir/cache" | wc -l)" ] && [ "$trainings" = 4 ] \
+  || fail "$trainings trainings run, $(ls "$dir/cache" | wc -l) in the cache; 4 expected"
 # the model studies: forward1 and forward2 evaluated on held-out babbling of every arm
 for name in learning density-viscosity arms; do
   "$py" - "$dir/$name/results.csv" <<'EOP' || fail "$name: evaluation rows"
