@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Usage: orchestrate_test.sh SOFTLOOP_RUN CASE
-# softloop-run over fake services (fake_service.sh): CASE = success | crash | interrupt | bad_scenario.
+# softloop-run over fake services (fake_service.sh): CASE = success | models | crash | interrupt | bad_scenario.
 set -u
 run=$1 case=$2
 here=$(cd "$(dirname "$0")" && pwd)
@@ -50,6 +50,23 @@ assert s["wall_seconds"] > 0 and "real_time_factor" in c
 EOP
     grep -q -- "--model $dir/results/training/models/inverse.pb" <("$run" --scenario "$dir/s.pbtxt" --print-commands) \
       || fail "the controller does not get the trained model"
+    ;;
+  models)
+    # --models: the TRAIN phase is skipped, the TRACK phase runs on the given models
+    "$run" --scenario "$dir/s.pbtxt" --no-plots >"$dir/out" 2>"$dir/err" || fail "first run exit $?"
+    mv "$dir/results/training/models" "$dir/trained"
+    rm -rf "$dir/results"
+    "$run" --scenario "$dir/s.pbtxt" --no-plots --models "$dir/trained" >"$dir/out" 2>"$dir/err" || fail "exit $?"
+    grep -q "training: skipped, models from $dir/trained" "$dir/out" || fail "no skip line"
+    [ ! -e "$dir/results/training" ] || fail "the TRAIN phase ran"
+    /usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1])); assert s['ok'] and s['phases'] == ['closed_loop'] \
+      and s['skipped_phases'] == ['training'] and s['models_dir'] == sys.argv[2], s" "$dir/results/summary.json" "$dir/trained" \
+      || fail "summary.json"
+    grep -q -- "--model $dir/trained/inverse.pb" <("$run" --scenario "$dir/s.pbtxt" --models "$dir/trained" --print-commands) \
+      || fail "the controller does not get the given model"
+    rm "$dir/trained/inverse2.pb"
+    "$run" --scenario "$dir/s.pbtxt" --no-plots --models "$dir/trained" >"$dir/out" 2>"$dir/err"; rc=$?
+    [ $rc -eq 2 ] && grep -q "models_dir = \"$dir/trained\": has no inverse2.pb" "$dir/err" || fail "incomplete folder: exit $rc"
     ;;
   crash)
     "$run" --scenario "$dir/s.pbtxt" --no-plots >"$dir/out" 2>"$dir/err"; rc=$?
