@@ -47,10 +47,11 @@ void add_design_options(CLI::App* c, Options& o) {
   c->add_option("--bin-dir", o.bin_dir, "folder of softloop-run (default: this program's folder)");
 }
 
+// The command as typed, from the folder it was typed in.
 std::string this_command(int argc, char** argv) {
   std::vector<std::string> a{"softloop-experiment"};
   for (int i = 1; i < argc; ++i) a.emplace_back(argv[i]);
-  return orchestrate::command_line(a);
+  return "cd " + orchestrate::command_line({fs::current_path().string()}) + " && " + orchestrate::command_line(a);
 }
 
 experiment::Design design(const Options& o, std::string& results_dir) {
