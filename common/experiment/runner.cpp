@@ -217,7 +217,12 @@ ExperimentRecord prepare(const Design& d, const RunConfig& c) {
   refresh_statuses(rec, results);
   for (auto& p : *rec.mutable_points()) {
     if (p.status() == "done") p.set_status("skipped");  // done by an earlier invocation
-    if (p.status() == "failed") p.set_status("pending");  // a failed point is tried again
+    if (p.status() == "failed") {
+      // A failed (or killed) point is tried again from scratch.
+      fs::remove_all(fs::path(results) / p.dir());
+      p.set_status("pending");
+      p.clear_error();
+    }
   }
   refresh_statuses(rec, results);
   app::write_file_atomically((fs::path(results) / "experiment.json").string(), record_json(rec));
