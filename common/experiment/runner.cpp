@@ -274,7 +274,6 @@ RunOutcome run_experiment(const Design& d, const RunConfig& c) {
   };
   std::vector<Running> running;
   std::vector<bool> slot_busy(static_cast<std::size_t>(std::max(1, c.jobs)), false);
-  const unsigned domain_base = static_cast<unsigned>(getpid() % 233);
   std::size_t points_finished = 0, failed = 0;
   double point_wall_sum = 0, training_wall_sum = 0;
   int trainings_finished = 0;
@@ -360,10 +359,10 @@ RunOutcome run_experiment(const Design& d, const RunConfig& c) {
         scenario_file = (fs::path(results) / p.scenario()).string();
         log = (fs::path(results) / p.log()).string();
       }
-      if (task.kind != Kind::evaluation) {
-        argv = run_argv(c, scenario_file);
-        argv.insert(argv.end(), {"--domain", std::to_string((domain_base + slot) % 233)});
-      }
+      // Each softloop-run derives its private DDS domain from its own pid (orchestrate::run_domain), as every
+      // other softloop-run does: concurrent points have distinct pids, and nothing here sits next to another
+      // process' pid-derived domain.
+      if (task.kind != Kind::evaluation) argv = run_argv(c, scenario_file);
       try {
         group.start({name, argv, log});
         slot_busy[slot] = true;
