@@ -116,7 +116,10 @@ std::string eval_script(const Evaluation& ev, const RunConfig& c, const scenario
                    " (Experiment.evaluation); generated.\nset -e\ncd \"$(dirname \"$0\")\"\nrm -f done\n";
   for (const auto& in : ev.inputs()) {
     std::string args;
-    for (const auto& a : in.babble_args()) args += " " + command_line({a});
+    for (const auto& a : in.babble_args()) {
+      args += ' ';
+      args += command_line({a});
+    }
     sh += L + " babble --model " + M + " --rate " + rate + args + " --out " + in.name() + ".pb > " + in.name() +
           ".babble.log 2>&1\n";
     for (const auto& m : ev.models()) {
