@@ -11,16 +11,17 @@ bool has_ack(const AckTable& acks, const std::string& name, std::uint64_t step) 
 }
 }  // namespace
 
-bool is_upstream(const RosterEntry& q, std::int16_t stage, TopicMask inputs) {
-  return q.stage < stage && (q.outputs & inputs) != 0;
+bool is_upstream(const RosterEntry& q, std::int16_t stage, TopicMask inputs, TopicMask outputs) {
+  return q.stage < stage && ((q.outputs & inputs) != 0 || (q.inputs & outputs) != 0);
 }
 
-TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs) {
+TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs,
+                                  TopicMask outputs) {
   TopicCounts required{};
   required[static_cast<std::size_t>(DataTopic::robot_state)] = clock.state_count;
   for (const RosterEntry& q : clock.roster) {
     const TopicCounts* c = &q.counts;
-    if (is_upstream(q, stage, inputs)) {
+    if (is_upstream(q, stage, inputs, outputs)) {
       const auto it = acks.find(q.name);
       if (it != acks.end() && it->second.step == clock.step) c = &it->second.counts;
     }
@@ -29,10 +30,11 @@ TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16
   return required;
 }
 
-std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs) {
+std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs,
+                                  TopicMask outputs) {
   std::vector<std::string> missing;
   for (const RosterEntry& q : clock.roster) {
-    if (is_upstream(q, stage, inputs) && !has_ack(acks, q.name, clock.step)) missing.push_back(q.name);
+    if (is_upstream(q, stage, inputs, outputs) && !has_ack(acks, q.name, clock.step)) missing.push_back(q.name);
   }
   return missing;
 }
@@ -68,7 +70,7 @@ int critical_path_hops(const std::vector<RosterEntry>& roster) {
   int deepest = 0;
   for (std::size_t p = 0; p < roster.size(); ++p) {
     for (std::size_t q = 0; q < p; ++q) {
-      if (is_upstream(roster[q], roster[p].stage, roster[p].inputs)) depth[p] = std::max(depth[p], depth[q] + 1);
+      if (is_upstream(roster[q], roster[p].stage, roster[p].inputs, roster[p].outputs)) depth[p] = std::max(depth[p], depth[q] + 1);
     }
     deepest = std::max(deepest, depth[p]);
   }

@@ -7,8 +7,10 @@
 //     participant with its stage, the data topics it subscribes to and publishes, and its cumulative published
 //     sample counts per data topic as of the end of step k-1.
 //  2. A participant p of stage s, on Clock(k): waits for StepAck(k) from its upstream, every roster participant
-//     of a stage below s that publishes one of p's inputs (the others cannot change what p receives in step k,
-//     so p acts in parallel with them), then until it has received, per subscribed data topic X,
+//     q of a stage below s that publishes one of p's inputs (q's step-k output is p's input) or subscribes to one
+//     of p's outputs (p's step-k output must not reach q before q has acted on step k); p acts in parallel with
+//     the other lower stages, which can neither change nor see what p does in step k. It then waits until it
+//     has received, per subscribed data topic X,
 //         required[X] = clock.state_count (X = RobotState) + sum over roster q of c_q[X],
 //         c_q = StepAck_q(k).counts     if q is upstream of p (q acted before us in step k),
 //         c_q = clock.roster[q].counts  otherwise         (q's output up to step k-1).
@@ -37,16 +39,19 @@ namespace softloop::cosim {
 // The newest StepAck per participant name.
 using AckTable = std::map<std::string, StepAck>;
 
-// True if q acts before a participant of this stage and inputs within a step (q is upstream of it: rule 2).
-bool is_upstream(const RosterEntry& q, std::int16_t stage, TopicMask inputs);
+// True if q acts before a participant of this stage, inputs and outputs within a step (q is upstream of it:
+// rule 2).
+bool is_upstream(const RosterEntry& q, std::int16_t stage, TopicMask inputs, TopicMask outputs);
 
 // Counts a participant of stage `stage` must have received at step clock.step before acting (rule 2).
 // Upstream participants without StepAck(k) yet count with their roster counts; call missing_acks() first.
-TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs);
+TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs,
+                            TopicMask outputs);
 
-// The upstream participants of a participant of this stage and inputs whose StepAck(clock.step) has not
-// arrived (rule 2), in roster order.
-std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs);
+// The upstream participants of a participant of this stage, inputs and outputs whose StepAck(clock.step) has
+// not arrived (rule 2), in roster order.
+std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs,
+                                      TopicMask outputs);
 // Every roster participant whose StepAck(clock.step) has not arrived (rule 3: the physics waits for all).
 std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks);
 

@@ -109,9 +109,9 @@ LockstepParticipant::LockstepParticipant(std::unique_ptr<Transport> transport, P
   transport_->advertise(Topic::status);
   transport_->advertise(Topic::step_ack);
   for (const DataTopic t : options_.outputs) transport_->advertise(static_cast<Topic>(t));
-  // StepAcks matter only to a participant that can have an upstream (an input other participants publish)
+  // StepAcks matter only to a participant that can have an upstream (it publishes, or reads what others publish)
   std::vector<Topic> subs{Topic::clock, Topic::status};
-  if ((inputs_ & ~mask_of(DataTopic::robot_state)) != 0) subs.push_back(Topic::step_ack);
+  if ((inputs_ & ~mask_of(DataTopic::robot_state)) != 0 || outputs_ != 0) subs.push_back(Topic::step_ack);
   for (const DataTopic t : options_.inputs) subs.push_back(static_cast<Topic>(t));
   inbox_.attach(*transport_, subs);
 }
@@ -248,9 +248,9 @@ std::optional<RunResult> LockstepParticipant::await_inputs(const Clock& clock,
   const auto inputs_complete = [&] {
     failure = peer_failure();
     if (failure) return true;
-    missing = missing_acks(clock, inbox_.acks, options_.stage, inputs_);
+    missing = missing_acks(clock, inbox_.acks, options_.stage, inputs_, outputs_);
     if (!missing.empty()) return false;
-    required = required_counts(clock, inbox_.acks, options_.stage, inputs_);
+    required = required_counts(clock, inbox_.acks, options_.stage, inputs_, outputs_);
     received = inbox_.received;
     for (const DataTopic x : options_.inputs) {
       const auto i = static_cast<std::size_t>(x);

@@ -370,3 +370,87 @@ TEST(LockstepRunRates, RateDividerActsAtTheFirstStepAtOrAfterEachInstant) {
 
 }  // namespace
 }  // namespace softloop::cosim
+
+namespace softloop::cosim {
+namespace {
+
+// Delivers every Clock `delay` late (on the publisher's thread: the synchronous bus delivers to the other
+// subscribers first), as a slow process does.
+class SlowClock final : public Transport {
+ public:
+  SlowClock(std::unique_ptr<Transport> inner, std::chrono::milliseconds delay) : inner_(std::move(inner)), delay_(delay) {}
+  void advertise(Topic topic) override { inner_->advertise(topic); }
+  void subscribe(Topic topic, Handler handler) override {
+    if (topic != Topic::clock) return inner_->subscribe(topic, std::move(handler));
+    inner_->subscribe(topic, [this, handler = std::move(handler)](Message&& m) {
+      std::this_thread::sleep_for(delay_);
+      handler(std::move(m));
+    });
+  }
+  void publish(const Message& message) override { inner_->publish(message); }
+  bool flush(std::chrono::milliseconds timeout) override { return inner_->flush(timeout); }
+  void close() override { inner_->close(); }
+
+ private:
+  std::unique_ptr<Transport> inner_;
+  std::chrono::milliseconds delay_;
+};
+
+// A lower stage that reads a higher stage's output sees, at step k, only what was published before step k:
+// the higher stage waits for it (cosim/lockstep.hpp, rule 2), however late the lower stage gets the Clock.
+TEST(LockstepRunStages, ALowerStageReaderNeverSeesTheOutputOfTheStepItIsActingOn) {
+  InMemoryBus bus;
+  auto sensor_transport = bus.connect("sensor");  // subscribed first: gets each Clock before the planner
+  auto planner_transport = std::make_unique<SlowClock>(bus.connect("planner"), 3ms);
+  MasterOptions mo;
+  mo.participants = {"planner", "sensor"};
+  mo.duration_ns = 300'000'000;
+  testing::LagPlant plant;
+  std::vector<std::vector<SimTime>> seen;  // per planner step: delivery times of the poses it received
+  std::vector<SimTime> step_times;
+  std::thread planner([&] {
+    ParticipantOptions o;
+    o.name = "planner";
+    o.stage = 0;
+    o.inputs = {DataTopic::pose_measurement};
+    o.outputs = {DataTopic::setpoint};
+    LockstepParticipant p(std::move(planner_transport), o);
+    const RunResult r = p.run(
+        [&](const StepInputs& in, StepOutputs&) {
+          step_times.push_back(in.t);
+          seen.emplace_back();
+          for (const auto& m : in.poses) seen.back().push_back(m.delivery_time_ns);
+        },
+        nullptr);
+    EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
+  });
+  std::thread sensor([&] {
+    LockstepParticipant p(std::move(sensor_transport), sensor_options(5000ms));
+    const RunResult r = p.run(
+        [&](const StepInputs& in, StepOutputs& out) {
+          PoseMeasurement m;
+          m.sample_time_ns = in.t;
+          m.delivery_time_ns = in.t;
+          out.publish(m);
+        },
+        nullptr);
+    EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
+  });
+  {
+    ClockMaster master(bus.connect("physics"), mo);
+    const RunResult r = master.run(plant, nullptr);
+    EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
+  }
+  planner.join();
+  sensor.join();
+  ASSERT_EQ(step_times.size(), 30u);
+  EXPECT_TRUE(seen[0].empty());
+  for (std::size_t k = 1; k < seen.size(); ++k) {
+    // exactly the sensor's pose of step k-1
+    ASSERT_EQ(seen[k].size(), 1u) << "step " << k;
+    EXPECT_EQ(seen[k][0], step_times[k - 1]) << "step " << k;
+  }
+}
+
+}  // namespace
+}  // namespace softloop::cosim

@@ -14,6 +14,8 @@ constexpr auto kState = static_cast<std::size_t>(DataTopic::robot_state);
 constexpr TopicMask kStateIn = mask_of(DataTopic::robot_state);
 constexpr TopicMask kControllerIn = mask_of(DataTopic::pose_measurement) | mask_of(DataTopic::setpoint) |
                                     mask_of(DataTopic::model_update);
+constexpr TopicMask kPoseOut = mask_of(DataTopic::pose_measurement);
+constexpr TopicMask kCommandOut = mask_of(DataTopic::tendon_command);
 
 // The demo's babbling and tracking participants: sensing (RobotState -> PoseMeasurement), controller
 // (PoseMeasurement, Setpoint, ModelUpdate -> TendonCommand), trainer (PoseMeasurement -> ModelUpdate).
@@ -41,12 +43,12 @@ StepAck ack(const std::string& who, std::uint64_t k, std::size_t topic, std::uin
 TEST(Lockstep, UpstreamMustAckTheCurrentStep) {
   const Clock c = clock_at(5);
   AckTable acks;
-  EXPECT_TRUE(missing_acks(c, acks, 1, kStateIn).empty());  // sensing waits for nobody
-  EXPECT_EQ(missing_acks(c, acks, 2, kControllerIn), std::vector<std::string>{"sensing"});
+  EXPECT_TRUE(missing_acks(c, acks, 1, kStateIn, kPoseOut).empty());  // sensing waits for nobody
+  EXPECT_EQ(missing_acks(c, acks, 2, kControllerIn, kCommandOut), std::vector<std::string>{"sensing"});
   acks["sensing"] = ack("sensing", 4, kPose, 10);  // the previous step's ack does not count
-  EXPECT_EQ(missing_acks(c, acks, 2, kControllerIn), std::vector<std::string>{"sensing"});
+  EXPECT_EQ(missing_acks(c, acks, 2, kControllerIn, kCommandOut), std::vector<std::string>{"sensing"});
   acks["sensing"] = ack("sensing", 5, kPose, 11);
-  EXPECT_TRUE(missing_acks(c, acks, 2, kControllerIn).empty());
+  EXPECT_TRUE(missing_acks(c, acks, 2, kControllerIn, kCommandOut).empty());
   EXPECT_EQ(missing_acks(c, acks), (std::vector<std::string>{"controller", "trainer"}));
 }
 
@@ -54,12 +56,23 @@ TEST(Lockstep, ALowerStageThatPublishesNoneOfTheInputsIsNotWaitedFor) {
   Clock c = clock_at(5);
   c.roster.insert(c.roster.begin(), RosterEntry{"planner", 0, 0, mask_of(DataTopic::setpoint), {}});
   AckTable acks;
-  EXPECT_TRUE(missing_acks(c, acks, 1, kStateIn).empty());  // sensing acts in parallel with the planner
-  EXPECT_EQ(missing_acks(c, acks, 2, kControllerIn), (std::vector<std::string>{"planner", "sensing"}));
-  EXPECT_FALSE(is_upstream(c.roster[0], 1, kStateIn));
-  EXPECT_TRUE(is_upstream(c.roster[0], 2, kControllerIn));
-  EXPECT_FALSE(is_upstream(c.roster[2], 2, kControllerIn));  // the same stage is never upstream
+  EXPECT_TRUE(missing_acks(c, acks, 1, kStateIn, kPoseOut).empty());  // sensing acts in parallel with the planner
+  EXPECT_EQ(missing_acks(c, acks, 2, kControllerIn, kCommandOut), (std::vector<std::string>{"planner", "sensing"}));
+  EXPECT_FALSE(is_upstream(c.roster[0], 1, kStateIn, kPoseOut));
+  EXPECT_TRUE(is_upstream(c.roster[0], 2, kControllerIn, kCommandOut));
+  EXPECT_FALSE(is_upstream(c.roster[2], 2, kControllerIn, kCommandOut));  // the same stage is never upstream
   EXPECT_EQ(missing_acks(c, acks), (std::vector<std::string>{"planner", "sensing", "controller", "trainer"}));
+}
+
+TEST(Lockstep, ALowerStageThatReadsTheOutputsActsFirst) {
+  // the demo's planner reads poses: sensing's pose of step k must not reach it before it acted on step k
+  Clock c = clock_at(5);
+  c.roster.insert(c.roster.begin(), RosterEntry{"planner", 0, kStateIn | kPoseOut, mask_of(DataTopic::setpoint), {}});
+  AckTable acks;
+  EXPECT_TRUE(is_upstream(c.roster[0], 1, kStateIn, kPoseOut));
+  EXPECT_EQ(missing_acks(c, acks, 1, kStateIn, kPoseOut), std::vector<std::string>{"planner"});
+  EXPECT_FALSE(is_upstream(c.roster[0], 1, kStateIn, 0));  // a sensing that publishes nothing need not wait
+  EXPECT_EQ(critical_path_hops(c.roster), 4);              // Clock -> planner -> sensing -> controller -> physics
 }
 
 TEST(Lockstep, CriticalPathCountsTheLongestChainOfMessages) {
@@ -78,12 +91,12 @@ TEST(Lockstep, RequiredCountsUseThisStepForTheUpstreamAndTheRosterOtherwise) {
   AckTable acks;
   acks["sensing"] = ack("sensing", 5, kPose, 11);
   acks["trainer"] = ack("trainer", 5, kModel, 2);  // same stage as the controller: not yet counted
-  const TopicCounts controller = required_counts(c, acks, 2, kControllerIn);
+  const TopicCounts controller = required_counts(c, acks, 2, kControllerIn, kCommandOut);
   EXPECT_EQ(controller[kState], 6u);
   EXPECT_EQ(controller[kPose], 11u);   // sensing acted before, in this step
   EXPECT_EQ(controller[kModel], 1u);   // the trainer's ModelUpdates up to step k-1
   EXPECT_EQ(controller[kCmd], 4u);
-  const TopicCounts sensing = required_counts(c, acks, 1, kStateIn);
+  const TopicCounts sensing = required_counts(c, acks, 1, kStateIn, kPoseOut);
   EXPECT_EQ(sensing[kPose], 10u);
 }
 
