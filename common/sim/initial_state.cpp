@@ -10,20 +10,6 @@ namespace softloop::sim {
 
 namespace {
 
-// The number in `text`, or InputError naming where it is.
-double cell_value(const std::string& text, const std::string& where) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (...) {
-    throw InputError(where + " = '" + text + "': not a number");
-  }
-  if (used != text.size()) throw InputError(where + " = '" + text + "': not a number");
-  if (!std::isfinite(v)) throw InputError(where + " = " + text + ": must be finite");
-  return v;
-}
-
 InitialState from_file(const std::string& path, const rod::RodModel& model) {
   std::ifstream in(path);
   if (!in) throw InputError("--initial " + path + ": cannot open the file");
@@ -61,11 +47,11 @@ InitialState from_file(const std::string& path, const rod::RodModel& model) {
     const std::string qn = "q" + std::to_string(i), qdn = "qd" + std::to_string(i);
     const int c = column(qn);
     if (c < 0) throw InputError(path + ": no column " + qn + " (the model '" + model.name + "' has " + std::to_string(n) + " coordinates)");
-    s.q(i) = cell_value(cells[static_cast<std::size_t>(c)], path + ":" + std::to_string(last_no) + ": " + qn);
+    s.q(i) = parse_number(cells[static_cast<std::size_t>(c)], path + ":" + std::to_string(last_no) + ": " + qn);
     if (rates) {
       const int d = column(qdn);
       if (d < 0) throw InputError(path + ": column qd0 present but no column " + qdn);
-      s.q_dot(i) = cell_value(cells[static_cast<std::size_t>(d)], path + ":" + std::to_string(last_no) + ": " + qdn);
+      s.q_dot(i) = parse_number(cells[static_cast<std::size_t>(d)], path + ":" + std::to_string(last_no) + ": " + qdn);
     }
   }
   return s;

@@ -25,20 +25,6 @@ namespace softloop::sim {
 
 namespace {
 
-double parse_number(const std::string& text, const std::string& where) {
-  if (text.empty()) throw InputError(where + ": empty value");
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (...) {
-    throw InputError(where + " = '" + text + "': not a number");
-  }
-  if (used != text.size()) throw InputError(where + " = '" + text + "': not a number");
-  if (!std::isfinite(v)) throw InputError(where + " = " + text + ": must be finite");
-  return v;
-}
-
 void check_range(const rod::RodModel& model, int i, double T, const std::string& where) {
   const auto& td = model.tendon(i);
   if (T < td.tension_min || T > td.tension_max) {
@@ -55,6 +41,21 @@ std::string cell(double v) {
 }
 
 }  // namespace
+
+double parse_number(const std::string& text, const std::string& where) {
+  if (text.empty()) throw InputError(where + ": empty value");
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (...) {
+    throw InputError(where + " = '" + text + "': not a number");
+  }
+  if (used != text.size()) throw InputError(where + " = '" + text + "': not a number");
+  if (!std::isfinite(v)) throw InputError(where + " = " + text + ": must be finite");
+  return v;
+}
+
 
 Eigen::VectorXd TensionSchedule::at(double t, int n_tendons) const {
   // the last row with time <= t (a small tolerance for output times computed as k dt)

@@ -19,6 +19,9 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The finite number that is all of `text` (a CSV cell); InputError naming `where` otherwise.
+double parse_number(const std::string& text, const std::string& where);
+
 // Piecewise-constant tensions: tension[i] holds from time[i] on; zero before time[0].
 struct TensionSchedule {
   std::vector<double> time;             // [s], strictly increasing, >= 0
