@@ -1,7 +1,8 @@
 #include "cosim/loop_latency.hpp"
 
 #include <algorithm>
-#include <cmath>
+
+#include "app/percentiles.hpp"
 
 namespace softloop::cosim {
 
@@ -24,20 +25,8 @@ void LoopLatency::on_command(SimTime measurement_time, WallTime wall) {
 
 LatencySummary LoopLatency::summary() const {
   std::lock_guard lock(mutex_);
-  LatencySummary s;
-  s.samples = latencies_us_.size();
-  if (latencies_us_.empty()) return s;
-  std::vector<double> v = latencies_us_;
-  std::sort(v.begin(), v.end());
-  // nearest rank: the smallest value with at least p of the samples at or below it
-  const auto rank = [&](double p) {
-    const auto k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())));
-    return v[std::max<std::size_t>(k, 1) - 1];
-  };
-  s.p50_us = rank(0.50);
-  s.p99_us = rank(0.99);
-  s.max_us = v.back();
-  return s;
+  const app::Percentiles p = app::percentiles(latencies_us_);
+  return {p.count, p.p50, p.p99, p.max};
 }
 
 }  // namespace softloop::cosim

@@ -1,11 +1,10 @@
 #include "dds/ping.hpp"
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <stdexcept>
 #include <vector>
 
+#include "app/percentiles.hpp"
 #include "cosim/inbox.hpp"
 
 namespace softloop::dds {
@@ -81,12 +80,8 @@ PingResult ping(const DomainOptions& domain, int count) {
   }
   t->flush(std::chrono::milliseconds(500));
   t->close();
-  std::sort(one_way_us.begin(), one_way_us.end());
-  const auto rank = [&](double p) {
-    const auto i = static_cast<std::size_t>(std::ceil(p * static_cast<double>(one_way_us.size())));
-    return one_way_us[std::max<std::size_t>(i, 1) - 1];
-  };
-  return {static_cast<int>(one_way_us.size()), rank(0.5), rank(0.99)};
+  const app::Percentiles p = app::percentiles(std::move(one_way_us));
+  return {static_cast<int>(p.count), p.p50, p.p99};
 }
 
 }  // namespace softloop::dds

@@ -16,18 +16,6 @@ namespace softloop::introspect {
 namespace t = eprosima::fastrtps::types;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 
-namespace {
-
-std::size_t primitive_size(const std::string& kind) {
-  if (kind == "boolean" || kind == "octet" || kind == "char8") return 1;
-  if (kind == "int16" || kind == "uint16") return 2;
-  if (kind == "int32" || kind == "uint32" || kind == "float32" || kind == "enum") return 4;
-  if (kind == "int64" || kind == "uint64" || kind == "float64") return 8;
-  return 0;
-}
-
-}  // namespace
-
 // The RTPS key hash of a sample, as the generated code computes it: the key members serialized in big-endian CDR
 // (a string as its uint32 length, characters and NUL; each primitive aligned to its size), then the 16 bytes
 // zero-padded when the key's largest serialized size fits in 16 bytes, else their MD5. Read straight from the

@@ -59,14 +59,6 @@ DecodedSample SampleDecoder::decode(const std::vector<std::uint8_t>& bytes) {
 
 namespace {
 
-std::size_t primitive_size(const std::string& kind) {
-  if (kind == "boolean" || kind == "octet" || kind == "char8") return 1;
-  if (kind == "int16" || kind == "uint16") return 2;
-  if (kind == "int32" || kind == "uint32" || kind == "float32" || kind == "enum") return 4;
-  if (kind == "int64" || kind == "uint64" || kind == "float64") return 8;
-  return 0;
-}
-
 // Reads robot_id and the simulation time straight from the CDR bytes when they lie in the struct's leading run
 // of primitive and string members (softloop's messages all start so): plain CDR, each primitive aligned to its
 // size from the start of the body (after the 4-byte encapsulation header), a string as a uint32 length (NUL

@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "app/percentiles.hpp"
+
 namespace softloop::introspect {
 
 struct PeriodStats {
@@ -25,13 +27,9 @@ struct PeriodStats {
 // Timestamps in ns, in arrival order (periods that are not positive, e.g. from two writers, are skipped).
 PeriodStats period_stats(const std::vector<std::int64_t>& timestamps_ns);
 
-struct Percentiles {
-  std::size_t count = 0;
-  double p50 = 0.0, p90 = 0.0, p99 = 0.0, max = 0.0;  // in the unit of the input
-};
-
-// Nearest-rank percentiles: the value at rank ceil(p n) of the sorted values (1-based).
-Percentiles percentiles(std::vector<double> values);
+// delay's percentiles (app/percentiles.hpp)
+using app::Percentiles;
+using app::percentiles;
 
 struct Bandwidth {
   double bytes_per_second = 0.0;   // [B/s]

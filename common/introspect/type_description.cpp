@@ -209,4 +209,12 @@ TypeDescription from_json(const std::string& json, const std::string& what) {
   return d;
 }
 
+std::size_t primitive_size(const std::string& kind) {
+  if (kind == "boolean" || kind == "octet" || kind == "char8") return 1;
+  if (kind == "int16" || kind == "uint16") return 2;
+  if (kind == "int32" || kind == "uint32" || kind == "float32" || kind == "enum") return 4;
+  if (kind == "int64" || kind == "uint64" || kind == "float64") return 8;
+  return 0;
+}
+
 }  // namespace softloop::introspect

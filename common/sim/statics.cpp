@@ -147,14 +147,18 @@ StaticsResult solve_statics(const rod::RodModel& model, const Eigen::VectorXd& t
   residual(p, r);
   const double scale = std::max(r.lpNorm<Eigen::Infinity>(), 1e-6 * model.K.diagonal().maxCoeff());
   const double fnormtol = 1e-13 * scale;
-  auto accept = [&](StaticsResult& res) {
+  // The current q under the full load => res.q, res.residual; `reached` is the load fraction it was found at.
+  auto at_full_load = [&](StaticsResult& res, double reached) {
     p.scale_dead_load = false;
     p.load = 1.0;
     p.dead_load = 1.0;
     residual(p, r);
     res.q = p.q;
     res.residual = r.lpNorm<Eigen::Infinity>();
-    res.load_reached = 1.0;
+    res.load_reached = reached;
+  };
+  auto accept = [&](StaticsResult& res) {
+    at_full_load(res, 1.0);
     return std::isfinite(res.residual) && res.residual <= 1e-8 * scale;
   };
 
@@ -198,13 +202,7 @@ StaticsResult solve_statics(const rod::RodModel& model, const Eigen::VectorXd& t
     result.message.clear();
     return result;
   }
-  p.scale_dead_load = false;
-  p.load = 1.0;
-  p.dead_load = 1.0;
-  residual(p, r);
-  result.q = p.q;
-  result.residual = r.lpNorm<Eigen::Infinity>();
-  result.load_reached = reached;
+  at_full_load(result, reached);
   std::string why = "no equilibrium found: load continuation from straight stopped at " + std::to_string(reached) +
                     " of the full load";
   if (tensions) why += " (from rest: " + std::to_string(from_rest) + " of the tensions)";
