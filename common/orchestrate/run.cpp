@@ -20,6 +20,7 @@
 #include "app/atomic_file.hpp"
 #include "app/shutdown.hpp"
 #include "orchestrate/commands.hpp"
+#include "orchestrate/domain.hpp"
 #include "orchestrate/progress_line.hpp"
 #include "orchestrate/scenario.hpp"
 #include "orchestrate/shm.hpp"
@@ -86,6 +87,14 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
+// Appends "PID PHASE NAME" of the process just started to RunOptions.pid_file.
+void record_pid(const RunOptions& o, const std::string& phase, const ProcessGroup& group) {
+  if (o.pid_file.empty() || group.statuses().empty()) return;
+  std::ofstream out(o.pid_file, std::ios::app);
+  const ProcessStatus& p = group.statuses().back();
+  out << p.pid << " " << phase << " " << p.name << std::endl;
+}
+
 std::string failure_text(const std::string& phase, const ProcessStatus& p) {
   std::string text = "phase " + phase + ": process " + p.name + " (pid " + std::to_string(p.pid) + ") " +
                      p.describe() + "; log " + p.log_path;
@@ -112,6 +121,7 @@ PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const Ph
     const ProcessSpec spec = floor_command(ctx);
     try {
       ping.start(spec);
+      record_pid(o, phase.name(), ping);
       const auto deadline = Clock::now() + std::chrono::seconds(60);
       while (ping.any_running() && Clock::now() < deadline && !app::stop_requested()) {
         ping.poll();
@@ -130,10 +140,16 @@ PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const Ph
   try {
     // the recorder first: subscribed before anything is published
     for (const auto& spec : specs) {
-      if (spec.name == "recorder") group.start(spec);
+      if (spec.name == "recorder") {
+        group.start(spec);
+        record_pid(o, phase.name(), group);
+      }
     }
     for (const auto& spec : specs) {
-      if (spec.name != "recorder") group.start(spec);
+      if (spec.name != "recorder") {
+        group.start(spec);
+        record_pid(o, phase.name(), group);
+      }
     }
   } catch (const std::exception& e) {
     r.error = "phase " + phase.name() + ": " + e.what();
@@ -294,34 +310,19 @@ run_summary::PhaseSummary phase_summary(const PhaseResult& r) {
 
 }  // namespace
 
-unsigned run_domain(const Scenario& s) {
+unsigned run_domain(const Scenario& s, const RunOptions& o) {
   if (s.has_domain()) return s.domain();
-  // A private domain: derived from the pid, skipping domains with Fast DDS shared-memory port segments in
-  // /dev/shm (a live run's, or a crashed process's: reopening a stale port segment can crash Fast DDS 2.9).
-  // Domain d uses the RTPS ports 7400 + 250 d ... 7400 + 250 d + 249.
-  const std::set<std::string> shm = shm_snapshot();
-  std::set<unsigned> busy;
-  for (const auto& name : shm) {
-    const std::string prefix = "fastrtps_port";
-    if (name.rfind(prefix, 0) != 0) continue;
-    unsigned port = 0;
-    std::size_t i = prefix.size();
-    while (i < name.size() && std::isdigit(static_cast<unsigned char>(name[i]))) port = port * 10 + (name[i++] - '0');
-    if (port >= 7400) busy.insert((port - 7400) / 250);
-  }
-  const unsigned start = static_cast<unsigned>(getpid() % 233);
-  for (unsigned k = 0; k < 233; ++k) {
-    const unsigned d = (start + k) % 233;
-    if (!busy.count(d)) return d;
-  }
-  return start;
+  const std::set<unsigned> shm_busy = domains_with_shm_ports(shm_snapshot());
+  return pick_domain(getpid(), [&](unsigned d) {
+    return shm_busy.count(d) || reserved_by_another(d, getpid()) || (o.domain_in_use && o.domain_in_use(d));
+  });
 }
 
 std::string print_commands(const Scenario& s, const RunOptions& o) {
   const std::string results = o.results_dir.empty() ? s.results_dir() : o.results_dir;
   std::string out;
   std::string models_dir = s.models_dir(), dataset_file = trained_dataset(s);
-  const unsigned domain = run_domain(s);
+  const unsigned domain = run_domain(s, o);
   for (const Phase& phase : s.phases()) {
     if (skipped(s, phase)) continue;
     PhaseContext ctx{o.bin_dir, (fs::path(results) / phase.name()).string(), domain, models_dir, dataset_file};
@@ -342,7 +343,16 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
   const std::string results = o.results_dir.empty() ? s.results_dir() : o.results_dir;
   fs::create_directories(results);
   result.summary_path = (fs::path(results) / "summary.json").string();
-  const unsigned domain = run_domain(s);
+  if (!o.pid_file.empty()) app::write_file_atomically(o.pid_file, "");
+  // The scenario's domain, or a free one reserved for this run until it returns.
+  const unsigned domain = s.has_domain() ? s.domain() : choose_and_reserve_domain(getpid(), o.domain_in_use);
+  struct Release {
+    bool reserved;
+    unsigned d;
+    ~Release() {
+      if (reserved) release_domain(d, getpid());
+    }
+  } release{!s.has_domain(), domain};
 
   std::vector<PhaseResult> phases;
   ProgressLine progress(o.progress, o.progress_in_place);

@@ -26,6 +26,10 @@ struct RunOptions {
   bool progress_in_place = false;            // rewrite the status line in place (progress is a terminal)
   double progress_period_s = 1.0;            // [s] wall time between progress lines
   double poll_period_s = 0.02;               // [s] supervision period
+  // Whether someone is on a DDS domain (softloop-run: dds::participants_on_domain); empty = not checked.
+  std::function<bool(unsigned)> domain_in_use;
+  // "PID PHASE NAME" of every process started, one line each, appended as it starts; "" = not written.
+  std::string pid_file;
 };
 
 struct RunResult {
@@ -36,8 +40,9 @@ struct RunResult {
   double wall_s = 0;
 };
 
-// The DDS domain a run uses: the scenario's, or one derived from this process id (private per run).
-unsigned run_domain(const scenario::Scenario& s);
+// The DDS domain a run would use: the scenario's, or the first free one for this process id (orchestrate/domain.hpp).
+// run_scenario also reserves the free one for the run.
+unsigned run_domain(const scenario::Scenario& s, const RunOptions& options);
 
 RunResult run_scenario(const scenario::Scenario& s, const RunOptions& options);
 

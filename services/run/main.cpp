@@ -11,6 +11,7 @@
 
 #include "app/logging.hpp"
 #include "app/shutdown.hpp"
+#include "dds/domain_probe.hpp"
 #include "orchestrate/run.hpp"
 #include "orchestrate/scenario.hpp"
 
@@ -29,8 +30,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cli.add_option("--results-dir", results_dir, "run folder (overrides the scenario's results_dir)");
   cli.add_option("--bin-dir", bin_dir, "folder of the softloop-* executables (default: this program's folder)");
-  cli.add_option("--domain", domain, "DDS domain id (overrides the scenario's; default derived from the pid)")
+  cli.add_option("--domain", domain,
+                 "DDS domain id (overrides the scenario's; default: a free one in 1-232 derived from the pid, skipping "
+                 "domains reserved by another run, with Fast DDS files in /dev/shm or with participants on them)")
       ->check(CLI::Range(0, 232));
+  std::string pid_file;
+  cli.add_option("--pid-file", pid_file,
+                 "write 'PID PHASE NAME' of every process it starts to this file, one line each, as it starts them");
   std::string models_dir;
   cli.add_option("--models", models_dir,
                  "already-trained models (a TRAIN phase's RESULTS/PHASE/models folder): TRAIN phases are skipped");
@@ -63,14 +69,34 @@ int main(int argc, char** argv) {
   o.bin_dir = bin_dir.empty() ? fs::read_symlink("/proc/self/exe").parent_path().string() : bin_dir;
   o.results_dir = results_dir;
   o.plot_script = no_plots ? "" : plot_script;
+  o.pid_file = pid_file;
+  o.domain_in_use = [](unsigned d) {
+    try {
+      return dds::participants_on_domain(d);
+    } catch (const std::exception& e) {
+      spdlog::warn("cannot probe DDS domain {}: {}", d, e.what());
+      return false;
+    }
+  };
   if (print) {
-    std::cout << orchestrate::print_commands(s, o);
+    try {
+      std::cout << orchestrate::print_commands(s, o);
+    } catch (const std::exception& e) {
+      std::cerr << "softloop-run: " << e.what() << "\n";
+      return 1;
+    }
     return 0;
   }
   app::install_stop_handlers();
   o.progress = &std::cout;
   o.progress_in_place = isatty(STDOUT_FILENO) != 0;
-  const orchestrate::RunResult r = orchestrate::run_scenario(s, o);
+  orchestrate::RunResult r;
+  try {
+    r = orchestrate::run_scenario(s, o);
+  } catch (const std::exception& e) {
+    std::cerr << "softloop-run: " << e.what() << "\n";
+    return 1;
+  }
   if (!r.ok) {
     std::cerr << "softloop-run: " << r.error << "\n";
     std::cerr << "softloop-run: every process stopped; summary in " << r.summary_path << "\n";
