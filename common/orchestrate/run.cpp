@@ -343,7 +343,6 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
   const std::string results = o.results_dir.empty() ? s.results_dir() : o.results_dir;
   fs::create_directories(results);
   result.summary_path = (fs::path(results) / "summary.json").string();
-  if (!o.pid_file.empty()) app::write_file_atomically(o.pid_file, "");
   // The scenario's domain, or a free one reserved for this run until it returns.
   const unsigned domain = s.has_domain() ? s.domain() : choose_and_reserve_domain(getpid(), o.domain_in_use);
   struct Release {

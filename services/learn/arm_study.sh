@@ -2,6 +2,10 @@
 # The single-section arm study of the README (## Learning): babble 70 s, train forward1, forward2 and the
 # inverse model, and evaluate them in free run on unseen babbling, a step and a periodic input.
 # Usage: services/learn/arm_study.sh [BUILD_DIR] [OUT_DIR]      (defaults: build, runs/learn-study)
+# Machine-readable results in OUT_DIR (each a tool's JSON report): train-KIND.json, eval-DATA-KIND.json
+# (DATA = babble-test | step | periodic; KIND = forward1 | forward2, and inverse on babble-test),
+# compare-DATA.json (the first-order physics against the full model); tests/results/expected.json, group
+# learning, compares them (deploy/results.sh learning).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 build=$(cd "${1:-$root/build}" && pwd)
@@ -26,7 +30,7 @@ $L babble --model "$M" --signal periodic --duration 6 --settle 5 --base 1 --tend
 
 echo "== training (7000 samples, LM, 70:15:15 dividerand, <= 100 epochs)"
 for kind in forward1 forward2 inverse; do
-  $L train --data babble-train.pb --kind $kind --seed 1 --quiet --history-csv $kind-history.csv --out $kind.pb 2>/dev/null | last
+  $L train --data babble-train.pb --kind $kind --seed 1 --quiet --history-csv $kind-history.csv --out $kind.pb 2>/dev/null | last | tee train-$kind.json
 done
 
 echo "== evaluation"
@@ -34,7 +38,7 @@ printf "| input | model | one-step RSS [mm] | free-run RSS [mm] | free-run RMSE 
 printf "|---|---|---|---|---|---|---|\n"
 for data in babble-test step periodic; do
   for kind in forward1 forward2; do
-    j=$($L eval --model $kind.pb --data $data.pb 2>/dev/null | last)
+    j=$($L eval --model $kind.pb --data $data.pb 2>/dev/null | last | tee eval-$data-$kind.json)
     $L export --data $data.pb --model $kind.pb --out $data-$kind.csv > /dev/null 2>&1
     python3 - "$j" "$data" "$kind" <<'PY'
 import json, sys
@@ -45,7 +49,7 @@ PY
   done
 done
 for data in step periodic; do
-  j=$($L compare --data $data-physics1.pb --reference $data.pb 2>/dev/null | last)
+  j=$($L compare --data $data-physics1.pb --reference $data.pb 2>/dev/null | last | tee compare-$data.json)
   python3 - "$j" "$data" <<'PY'
 import json, sys
 d = json.loads(sys.argv[1]); mm = lambda k: "%.3f" % (1e3 * d[k])
@@ -53,7 +57,7 @@ print("| %s | first-order physics (eq. 3) | | %s | %s | %s | |" % (sys.argv[2], 
 PY
 done
 echo "== inverse model on unseen babbling"
-$L eval --model inverse.pb --data babble-test.pb 2>/dev/null | last
+$L eval --model inverse.pb --data babble-test.pb 2>/dev/null | last | tee eval-babble-test-inverse.json
 echo "== step input: free-run error in the 0.5 s after the step and in the last second [mm]"
 for kind in forward1 forward2; do
   python3 - step-$kind.csv $kind <<'PY'

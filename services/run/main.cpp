@@ -12,6 +12,7 @@
 #include "app/logging.hpp"
 #include "app/shutdown.hpp"
 #include "dds/domain_probe.hpp"
+#include "orchestrate/domain.hpp"
 #include "orchestrate/run.hpp"
 #include "orchestrate/scenario.hpp"
 
@@ -36,7 +37,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 232));
   std::string pid_file;
   cli.add_option("--pid-file", pid_file,
-                 "write 'PID PHASE NAME' of every process it starts to this file, one line each, as it starts them");
+                 "append 'PID PHASE NAME' of every process it starts to this file, one line each, as it starts them");
+  int reserve_for = 0;
+  cli.add_option("--reserve-domain-for", reserve_for,
+                 "print a free DDS domain, chosen as a run chooses it and reserved for process PID until that process "
+                 "exits, and exit (tests that start services themselves)")
+      ->check(CLI::PositiveNumber);
   std::string models_dir;
   cli.add_option("--models", models_dir,
                  "already-trained models (a TRAIN phase's RESULTS/PHASE/models folder): TRAIN phases are skipped");
@@ -50,6 +56,24 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "softloop-run: " << e.what() << "\n";
     return 2;
+  }
+
+  const auto domain_in_use = [](unsigned d) {
+    try {
+      return dds::participants_on_domain(d);
+    } catch (const std::exception& e) {
+      spdlog::warn("cannot probe DDS domain {}: {}", d, e.what());
+      return false;
+    }
+  };
+  if (reserve_for > 0) {
+    try {
+      std::cout << orchestrate::choose_and_reserve_domain(reserve_for, domain_in_use) << std::endl;
+    } catch (const std::exception& e) {
+      std::cerr << "softloop-run: " << e.what() << "\n";
+      return 1;
+    }
+    return 0;
   }
 
   scenario::Scenario s;
@@ -70,14 +94,7 @@ int main(int argc, char** argv) {
   o.results_dir = results_dir;
   o.plot_script = no_plots ? "" : plot_script;
   o.pid_file = pid_file;
-  o.domain_in_use = [](unsigned d) {
-    try {
-      return dds::participants_on_domain(d);
-    } catch (const std::exception& e) {
-      spdlog::warn("cannot probe DDS domain {}: {}", d, e.what());
-      return false;
-    }
-  };
+  o.domain_in_use = domain_in_use;
   if (print) {
     try {
       std::cout << orchestrate::print_commands(s, o);

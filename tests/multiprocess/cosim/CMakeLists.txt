@@ -1,11 +1,11 @@
 # Multi-process tests of issue 4: the real softloop-physics, softloop-sensing and softloop-cmd on a private
 # DDS domain per test (from the test's pid). Needs the physics engine for the reference trajectory.
-if(NOT TARGET softloop-physics)
-  return()
-endif()
+foreach(t softloop-physics softloop-sensing softloop-cmd softloop-sim)
+  if(NOT TARGET ${t})
+    message(FATAL_ERROR "tests/multiprocess/cosim needs the target ${t}")
+  endif()
+endforeach()
 softloop_add_test(cosim_multiprocess_test SOURCES cosim_multiprocess_test.cpp process.cpp DEPS softloop::sim LABELS multiprocess)
 add_dependencies(cosim_multiprocess_test softloop-physics softloop-sensing softloop-cmd)
-if(TARGET softloop-sim)
-  target_compile_definitions(cosim_multiprocess_test PRIVATE SOFTLOOP_SIM_CLI="$<TARGET_FILE:softloop-sim>")
-  add_dependencies(cosim_multiprocess_test softloop-sim)
-endif()
+target_compile_definitions(cosim_multiprocess_test PRIVATE SOFTLOOP_SIM_CLI="$<TARGET_FILE:softloop-sim>")
+add_dependencies(cosim_multiprocess_test softloop-sim)

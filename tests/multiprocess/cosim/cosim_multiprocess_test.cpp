@@ -182,12 +182,11 @@ TEST_F(CosimProcesses, PosesMatchTheOfflineSimulationWithoutNoiseOrLatency) {
     worst = std::max({worst, std::abs(p.x - q[0]), std::abs(p.y - q[1]), std::abs(p.z - q[2])});
   }
   std::printf("largest difference to the offline simulation: %.3g m over %zu poses\n", worst, r.poses.size());
-  EXPECT_LE(worst, 1e-9) << "largest difference to the offline simulation [m]";
+  EXPECT_EQ(worst, 0.0) << "largest difference to the offline simulation [m]: not bit-identical";
   // the arm really moved: the comparison is not of two constants
   EXPECT_GT(std::abs(r.poses.back().x - r.poses.front().x) + std::abs(r.poses.back().z - r.poses.front().z), 1e-3);
 }
 
-#ifdef SOFTLOOP_SIM_CLI
 // The same inputs through the offline tool itself: softloop-sim --inputs … --dt-out 0.01 (its CSV has 9
 // significant digits, ~1e-10 m here).
 TEST_F(CosimProcesses, PosesMatchSoftloopSimOnTheSameInputs) {
@@ -217,7 +216,7 @@ TEST_F(CosimProcesses, PosesMatchSoftloopSimOnTheSameInputs) {
     worst = std::max({worst, std::abs(p.x - q[0]), std::abs(p.y - q[1]), std::abs(p.z - q[2])});
   }
   std::printf("largest difference to softloop-sim: %.3g m over %zu poses\n", worst, r.poses.size());
-  EXPECT_LE(worst, 1e-9);
+  EXPECT_LE(worst, 1.5e-10);  // the README: 4.9e-11 m, the rounding of the CSV's 9 digits (5e-11 at 0.1 m)
 }
 
 // --initial straight (issue 13) on both: the physics service and softloop-sim start from xi = xi* at rest and
@@ -251,9 +250,8 @@ TEST_F(CosimProcesses, InitialStraightMatchesSoftloopSim) {
     const auto& q = rows.at(p.sample);
     worst = std::max({worst, std::abs(p.x - q[0]), std::abs(p.y - q[1]), std::abs(p.z - q[2])});
   }
-  EXPECT_LE(worst, 1e-9);
+  EXPECT_LE(worst, 1.5e-10);
 }
-#endif
 
 TEST_F(CosimProcesses, LatencyDelaysEveryPoseExactly) {
   const RunResult r = run(with_sensing({"--latency", "0.03"}));

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Usage: orchestrate_test.sh SOFTLOOP_RUN CASE
-# softloop-run over fake services (fake_service.sh): CASE = success | models | crash | interrupt | bad_scenario.
+# softloop-run over fake services (fake_service.sh): CASE = success | models | crash | segv | stubborn | interrupt |
+# parent_killed | bad_scenario. Every case checks, by the PIDs softloop-run wrote (--pid-file), that none of its
+# processes (nor their children) is left running, and that nothing new is left in /dev/shm.
 set -u
 run=$1 case=$2
 here=$(cd "$(dirname "$0")" && pwd)
@@ -9,11 +11,13 @@ fail() { echo "orchestrate.$case: FAIL: $*" >&2; echo "--- output"; cat "$dir/ou
 cleanup() { rm -rf "$dir"; }
 trap cleanup EXIT
 
-# Processes of ours still alive: any whose command line names this test's folder.
-ours() { pgrep -f -- "$dir" | grep -v "^$$\$" || true; }
+. "$here/../cleanup.sh"
+shm_snapshot "$dir/shm-before"
+pids=$dir/pids
+run() { "$run" --pid-file "$pids" "$@"; }
 
 controller=serve
-[ "$case" = crash ] && controller=crash
+case $case in crash | segv | stubborn) controller=$case ;; esac
 echo "" >"$dir/arm.pbtxt"
 fake=$here/fake_service.sh
 cat >"$dir/s.pbtxt" <<EOT
@@ -31,7 +35,7 @@ EOT
 
 case $case in
   success)
-    "$run" --scenario "$dir/s.pbtxt" --no-plots >"$dir/out" 2>"$dir/err"; rc=$?
+    run --scenario "$dir/s.pbtxt" --no-plots >"$dir/out" 2>"$dir/err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"
     last=$(tail -n 1 "$dir/out")
     [ "$last" = "$dir/results/summary.json" ] || fail "last line '$last' is not the summary path"
@@ -48,28 +52,28 @@ assert c["processes"]["controller"]["stopped_by_run"] is True
 assert s["training"]["models"].endswith("training/models")
 assert s["wall_seconds"] > 0 and "real_time_factor" in c
 EOP
-    grep -q -- "--model $dir/results/training/models/inverse.pb" <("$run" --scenario "$dir/s.pbtxt" --print-commands) \
+    grep -q -- "--model $dir/results/training/models/inverse.pb" <(run --scenario "$dir/s.pbtxt" --print-commands) \
       || fail "the controller does not get the trained model"
     ;;
   models)
     # --models: the TRAIN phase is skipped, the TRACK phase runs on the given models
-    "$run" --scenario "$dir/s.pbtxt" --no-plots >"$dir/out" 2>"$dir/err" || fail "first run exit $?"
+    run --scenario "$dir/s.pbtxt" --no-plots >"$dir/out" 2>"$dir/err" || fail "first run exit $?"
     mv "$dir/results/training/models" "$dir/trained"
     rm -rf "$dir/results"
-    "$run" --scenario "$dir/s.pbtxt" --no-plots --models "$dir/trained" >"$dir/out" 2>"$dir/err" || fail "exit $?"
+    run --scenario "$dir/s.pbtxt" --no-plots --models "$dir/trained" >"$dir/out" 2>"$dir/err" || fail "exit $?"
     grep -q "training: skipped, models from $dir/trained" "$dir/out" || fail "no skip line"
     [ ! -e "$dir/results/training" ] || fail "the TRAIN phase ran"
     /usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1])); assert s['ok'] and s['phases'] == ['closed_loop'] \
       and s['skipped_phases'] == ['training'] and s['models_dir'] == sys.argv[2], s" "$dir/results/summary.json" "$dir/trained" \
       || fail "summary.json"
-    grep -q -- "--model $dir/trained/inverse.pb" <("$run" --scenario "$dir/s.pbtxt" --models "$dir/trained" --print-commands) \
+    grep -q -- "--model $dir/trained/inverse.pb" <(run --scenario "$dir/s.pbtxt" --models "$dir/trained" --print-commands) \
       || fail "the controller does not get the given model"
     rm "$dir/trained/inverse2.pb"
-    "$run" --scenario "$dir/s.pbtxt" --no-plots --models "$dir/trained" >"$dir/out" 2>"$dir/err"; rc=$?
+    run --scenario "$dir/s.pbtxt" --no-plots --models "$dir/trained" >"$dir/out" 2>"$dir/err"; rc=$?
     [ $rc -eq 2 ] && grep -q "models_dir = \"$dir/trained\": has no inverse2.pb" "$dir/err" || fail "incomplete folder: exit $rc"
     ;;
   crash)
-    "$run" --scenario "$dir/s.pbtxt" --no-plots >"$dir/out" 2>"$dir/err"; rc=$?
+    run --scenario "$dir/s.pbtxt" --no-plots >"$dir/out" 2>"$dir/err"; rc=$?
     [ $rc -eq 1 ] || fail "exit $rc, expected 1"
     grep -q "phase closed_loop: process controller (pid [0-9]*) exited with code 3" "$dir/err" || fail "error does not name the controller"
     grep -q "fake: giving up" "$dir/err" || fail "error does not show the log tail"
@@ -77,24 +81,46 @@ EOP
       "$dir/results/summary.json" || fail "summary does not record the failure"
     ;;
   interrupt)
-    "$run" --scenario "$dir/s.pbtxt" --no-plots >"$dir/out" 2>"$dir/err" &
+    "$run" --pid-file "$pids" --scenario "$dir/s.pbtxt" --no-plots >"$dir/out" 2>"$dir/err" &
     pid=$!
     # wait until the tracking phase's processes are up, then Ctrl-C
     for _ in $(seq 100); do [ -f "$dir/results/closed_loop/controller.log" ] && break; sleep 0.05; done
     sleep 0.1
-    [ -n "$(ours)" ] || fail "no processes were started"
+    [ -n "$(pids_alive "$pids")" ] || fail "no processes were started"
     kill -INT $pid
     wait $pid; rc=$?
     [ $rc -eq 130 ] || fail "exit $rc after SIGINT, expected 130"
     grep -q "interrupted" "$dir/err" || fail "no 'interrupted' message"
     ;;
+  segv)
+    run --scenario "$dir/s.pbtxt" --no-plots >"$dir/out" 2>"$dir/err"; rc=$?
+    [ $rc -eq 1 ] || fail "exit $rc, expected 1"
+    grep -q "phase closed_loop: process controller (pid [0-9]*) killed by signal 11" "$dir/err" || fail "error does not name the signal"
+    ;;
+  stubborn)
+    # the controller ignores SIGTERM: after the 1 s grace it is killed, and the run says so
+    run --scenario "$dir/s.pbtxt" --no-plots >"$dir/out" 2>"$dir/err"; rc=$?
+    [ $rc -eq 1 ] || fail "exit $rc, expected 1"
+    grep -q "phase closed_loop: process controller ignored SIGTERM and was killed" "$dir/err" || fail "error does not name the stubborn process"
+    ;;
+  parent_killed)
+    # softloop-run dies of SIGKILL (no chance to clean up): PR_SET_PDEATHSIG stops every process it started
+    "$run" --pid-file "$pids" --scenario "$dir/s.pbtxt" --no-plots >"$dir/out" 2>"$dir/err" &
+    pid=$!
+    for _ in $(seq 100); do [ -f "$dir/results/closed_loop/controller.log" ] && break; sleep 0.05; done
+    sleep 0.1
+    alive=$(pids_alive "$pids")
+    echo "$alive" | grep -q "closed_loop controller" || fail "the controller is not running: $alive"
+    kill -KILL $pid
+    wait $pid 2>/dev/null
+    ;;
   bad_scenario)
     sed -i 's/seed: 1/seed: 1 time { macro_step_s: -1 }/' "$dir/s.pbtxt"
-    "$run" --scenario "$dir/s.pbtxt" >"$dir/out" 2>"$dir/err"; rc=$?
+    run --scenario "$dir/s.pbtxt" >"$dir/out" 2>"$dir/err"; rc=$?
     [ $rc -eq 2 ] || fail "exit $rc, expected 2"
     grep -q "s.pbtxt: time.macro_step_s = -1" "$dir/err" || fail "error does not name file, field and value"
     ;;
 esac
-left=$(ours)
-[ -z "$left" ] || fail "processes left running: $left"
+left=$(cleanup_problems "$pids" "$dir/shm-before")
+[ -z "$left" ] || fail "$left"
 echo "orchestrate.$case: ok"

@@ -1,6 +1,8 @@
 #include "orchestrate/scenario.hpp"
 
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -162,17 +164,22 @@ TEST_F(ScenarioTest, LoadReadsAFileAndNamesAMissingOne) {
 }
 
 TEST(ShippedScenarios, AllParse) {
-  for (const char* name : {"default.pbtxt", "demo.pbtxt", "short.pbtxt", "noisy-latency.pbtxt", "real-time.pbtxt"}) {
-    const std::string path = std::string(SOFTLOOP_SOURCE_DIR) + "/deploy/scenarios/" + name;
-    if (!std::filesystem::exists(path)) continue;
+  // Every scenario shipped in deploy/scenarios loads and validates (its robot model and plants included; the
+  // models of TRAIN phases need not exist yet), and the ones the README names are there.
+  const std::filesystem::path dir = std::string(SOFTLOOP_SOURCE_DIR) + "/deploy/scenarios";
+  std::set<std::string> found;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".pbtxt") continue;
+    found.insert(e.path().filename().string());
     try {
-      // models from TRAIN phases need not exist yet; the robot model must.
-      load_scenario(path);
-    } catch (const ScenarioError& e) {
-      const std::string what = e.what();
-      // the rod model lands with the physics branch; everything else must be valid
-      EXPECT_NE(what.find("robot_model"), std::string::npos) << what;
+      load_scenario(e.path().string());
+    } catch (const ScenarioError& err) {
+      ADD_FAILURE() << err.what();
     }
+  }
+  for (const char* name : {"default.pbtxt", "demo.pbtxt", "short.pbtxt", "noisy-latency.pbtxt", "real-time.pbtxt",
+                           "real-time-1khz.pbtxt", "sweep.pbtxt"}) {
+    EXPECT_TRUE(found.count(name)) << name << " is missing from " << dir;
   }
 }
 

@@ -5,6 +5,7 @@
 #include "rod/data.hpp"
 #include "rod/energy.hpp"
 #include "../rod/test_models.hpp"
+#include "record.hpp"
 
 #include <gtest/gtest.h>
 
@@ -50,10 +51,12 @@ TEST(Energy, ConservedWithoutDampingOrWater) {
       test::one_section(0.098, 0.0138, 1, "strains: [KAPPA_X, KAPPA_Y, KAPPA_Z]", "gravity { y: 9.81 }\n", 0.0), "energy");
   const double drift = energy_drift(kirchhoff, 5.0, 1e-12);
   std::printf("undamped energy drift over 5 s (bending + torsion): %.3g (relative)\n", drift);
-  EXPECT_LT(drift, 1e-6);
+  test::record("undamped_drift_bending", drift);
+  EXPECT_LT(drift, 3 * 1.3e-7);  // the README: 1.3e-7
   const double drift6 = energy_drift(model(0.0, false, 2), 1.0, 1e-11);
   std::printf("undamped energy drift over 1 s (six strains, 2 pieces): %.3g (relative)\n", drift6);
-  EXPECT_LT(drift6, 1e-6);
+  test::record("undamped_drift_six_strains", drift6);
+  EXPECT_LT(drift6, 3 * 9.6e-8);  // the README: 9.6e-8
 }
 
 void check_balance(bool water) {
@@ -77,7 +80,10 @@ void check_balance(bool water) {
   }
   const double E1 = rod::energy(*m, sim.q(), sim.q_dot(), data).total();
   EXPECT_GT(loss, 0.0);
-  EXPECT_NEAR(E0 - E1, loss, 1e-4 * loss) << (water ? "with water" : "without water");
+  // the README: relative gap 2.1e-7 without water, 8.9e-6 with it
+  const double gap = std::abs(E0 - E1 - loss) / loss;
+  test::record("relative_gap", gap);
+  EXPECT_LT(gap, 3 * (water ? 8.9e-6 : 2.1e-7)) << (water ? "with water" : "without water");
   std::printf("energy balance %s: lost %.9g J, dissipated %.9g J, relative gap %.3g\n", water ? "(water)" : "(no water)",
               E0 - E1, loss, std::abs(E0 - E1 - loss) / loss);
 }

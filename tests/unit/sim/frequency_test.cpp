@@ -5,6 +5,7 @@
 #include "rod/data.hpp"
 #include "rod/dynamics.hpp"
 #include "../rod/test_models.hpp"
+#include "record.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
@@ -24,35 +25,43 @@ double first_frequency(int pieces, const std::string& mask) {
 }
 
 TEST(Frequency, ConvergesToEulerBernoulli) {
-  const double E = 110e3, rho = 1080, R = 0.0138, L = 0.418;
-  const double A = M_PI * R * R, J = M_PI * std::pow(R, 4) / 4;
-  const double omega_eb = 1.8751 * 1.8751 * std::sqrt(E * J / (rho * A * std::pow(L, 4)));
-  EXPECT_NEAR(omega_eb, 1.40, 0.01);
-  // Bending-only (Kirchhoff) pieces: the error against Euler-Bernoulli shrinks with every doubling.
-  // All six strains: the limit is a Timoshenko beam with rotary inertia, slightly below Euler-Bernoulli
-  // (shear and rotary inertia lower it by about (R/L)^2 ~ 1e-3), so there the differences between
-  // successive refinements shrink instead.
+  // omega_1 = 1.8751^2 sqrt(E J / (rho A L^4)), from the parsed model's material and geometry
+  const auto model = parse_model(test::one_section(0.418, 0.0138, 1, "", ""), "cantilever");
+  const Section& sec = model->sections.front();
+  const double R = sec.radius_base, L = sec.length, A = M_PI * R * R, J = M_PI * std::pow(R, 4) / 4;
+  const double omega_eb = 1.8751 * 1.8751 * std::sqrt(sec.material.E * J / (sec.material.rho * A * std::pow(L, 4)));
+  // The README's values (relative error against Euler-Bernoulli, %), each to its last printed digit:
+  // bending-only (Kirchhoff) pieces converge to Euler-Bernoulli; all six strains to a Timoshenko beam with
+  // rotary inertia, slightly below it (shear and rotary inertia lower it by about (R/L)^2 ~ 1e-3), so there
+  // the error changes sign and the differences between successive refinements shrink instead.
+  const int pieces[] = {1, 2, 4, 8, 16};
+  const double kirchhoff_pct[] = {27.1, 5.01, 1.16, 0.24, 0.013};
+  const double six_pct[] = {26.8, 4.81, 0.97, 0.05, -0.18};
+  const double half_digit[] = {0.05, 0.005, 0.005, 0.005, 0.0005};
+  const double half_digit6[] = {0.05, 0.005, 0.005, 0.005, 0.005};
   double previous = 1e9, previous6 = 0.0, previous_change = 1e9;
-  for (int pieces : {1, 2, 4, 8, 16}) {
-    const double omega = first_frequency(pieces, "strains: [KAPPA_X, KAPPA_Y, KAPPA_Z]");
-    const double omega6 = first_frequency(pieces, "");
-    const double error = std::abs(omega - omega_eb) / omega_eb;
-    const double error6 = std::abs(omega6 - omega_eb) / omega_eb;
-    std::printf("pieces %2d: omega_1 = %.5f rad/s (Kirchhoff, error %.3f %%), %.5f rad/s (six strains, error %.3f %%); "
-                "Euler-Bernoulli %.5f\n", pieces, omega, 100 * error, omega6, 100 * error6, omega_eb);
-    EXPECT_LT(error, previous) << pieces << " pieces";
-    if (pieces > 1) {
+  for (int i = 0; i < 5; ++i) {
+    const double omega = first_frequency(pieces[i], "strains: [KAPPA_X, KAPPA_Y, KAPPA_Z]");
+    const double omega6 = first_frequency(pieces[i], "");
+    const double error_pct = 100 * (omega - omega_eb) / omega_eb;
+    const double error6_pct = 100 * (omega6 - omega_eb) / omega_eb;
+    std::printf("pieces %2d: omega_1 = %.5f rad/s (Kirchhoff, error %.4f %%), %.5f rad/s (six strains, error %.4f %%); "
+                "Euler-Bernoulli %.5f\n", pieces[i], omega, error_pct, omega6, error6_pct, omega_eb);
+    test::record("kirchhoff_error_pct_" + std::to_string(pieces[i]), error_pct);
+    test::record("six_strain_error_pct_" + std::to_string(pieces[i]), error6_pct);
+    EXPECT_NEAR(error_pct, kirchhoff_pct[i], half_digit[i]) << pieces[i] << " pieces";
+    EXPECT_NEAR(error6_pct, six_pct[i], half_digit6[i]) << pieces[i] << " pieces";
+    EXPECT_LT(std::abs(error_pct), previous) << pieces[i] << " pieces";
+    if (i > 0) {
       const double change = std::abs(omega6 - previous6);
-      EXPECT_LT(change, previous_change) << pieces << " pieces";
+      EXPECT_LT(change, previous_change) << pieces[i] << " pieces";
       previous_change = change;
     }
-    if (pieces == 16) {
-      EXPECT_LT(error, 0.03);
-      EXPECT_LT(error6, 0.03);
-    }
-    previous = error;
+    previous = std::abs(error_pct);
     previous6 = omega6;
   }
+  test::record("euler_bernoulli_rad_s", omega_eb);
+  EXPECT_NEAR(omega_eb, 1.4013, 5e-5);  // the README's reference value, from the model's E, rho, R, L
 }
 
 }  // namespace

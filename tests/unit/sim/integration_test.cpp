@@ -5,10 +5,13 @@
 #include "sim/simulator.hpp"
 
 #include "../rod/test_models.hpp"
+#include "record.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <random>
 #include <vector>
 
@@ -74,6 +77,7 @@ TEST_P(Integration, TipWithinTenMicronsOfTheTightSolutionWithinTheWorkBudget) {
   }
   EXPECT_GT(motion, 5e-3) << "the babbling moves the tip by millimetres";
   EXPECT_LT(err, GetParam().max_error) << "max tip error [m]";
+  test::record("tip_error_um", err * 1e6);
   const SolverStats s = fast.stats();
   const double seconds = kSamples * kDt;
   EXPECT_LE(s.steps / seconds, GetParam().max_steps_per_s);
@@ -91,23 +95,75 @@ constexpr const char* k1 = "octopus-1section.pbtxt";
 constexpr const char* k4 = "octopus-4section-tapered.pbtxt";
 constexpr Dynamics k2nd = Dynamics::second_order, k1st = Dynamics::first_order;
 INSTANTIATE_TEST_SUITE_P(ArmsModelsMethods, Integration,
-                         ::testing::Values(Case{k1, k2nd, Method::bdf, 10e-6, 2000, 3000},
-                                           Case{k1, k1st, Method::bdf, 10e-6, 2000, 3000},
-                                           Case{k4, k2nd, Method::bdf, 20e-6, 2500, 3500},
-                                           Case{k4, k1st, Method::bdf, 10e-6, 2000, 3000},
-                                           Case{k1, k2nd, Method::esdirk, 10e-6, 300, 5000},
-                                           Case{k1, k1st, Method::esdirk, 10e-6, 300, 5000},
-                                           Case{k4, k2nd, Method::esdirk, 300e-6, 400, 6500},
-                                           Case{k4, k1st, Method::esdirk, 10e-6, 350, 6000},
-                                           Case{k1, k2nd, Method::rosenbrock_w, 10e-6, 800, 4000},
-                                           Case{k1, k1st, Method::rosenbrock_w, 10e-6, 1000, 4500},
-                                           Case{k4, k2nd, Method::rosenbrock_w, 60e-6, 1000, 4500},
-                                           Case{k4, k1st, Method::rosenbrock_w, 10e-6, 800, 3500}),
+                         // max_error: 3x the README's measured error of each case (deterministic)
+                         ::testing::Values(Case{k1, k2nd, Method::bdf, 3 * 5.6e-6, 2000, 3000},
+                                           Case{k1, k1st, Method::bdf, 3 * 1.9e-6, 2000, 3000},
+                                           Case{k4, k2nd, Method::bdf, 3 * 2.8e-6, 2500, 3500},
+                                           Case{k4, k1st, Method::bdf, 3 * 3.6e-6, 2000, 3000},
+                                           Case{k1, k2nd, Method::esdirk, 3 * 3.0e-6, 300, 5000},
+                                           Case{k1, k1st, Method::esdirk, 3 * 0.6e-6, 300, 5000},
+                                           Case{k4, k2nd, Method::esdirk, 3 * 55e-6, 400, 6500},
+                                           Case{k4, k1st, Method::esdirk, 3 * 0.4e-6, 350, 6000},
+                                           Case{k1, k2nd, Method::rosenbrock_w, 3 * 2.6e-6, 800, 4000},
+                                           Case{k1, k1st, Method::rosenbrock_w, 3 * 0.3e-6, 1000, 4500},
+                                           Case{k4, k2nd, Method::rosenbrock_w, 3 * 36e-6, 1000, 4500},
+                                           Case{k4, k1st, Method::rosenbrock_w, 3 * 1.8e-6, 800, 3500}),
                          [](const auto& info) {
                            return std::string(info.param.config[8] == '1' ? "OneSection" : "FourSections") +
                                   (info.param.dynamics == Dynamics::second_order ? "Second" : "First") + "_" +
                                   to_string(info.param.method);
                          });
+
+// The quadrature claims of the README and the shipped configs: Gauss-Legendre points per piece against a
+// solution with twice as many, under the same 1 s of 100 Hz babbling, both at tight tolerances (so the
+// difference is the quadrature's). 1 section: 3 points (shipped) and 2; 4 sections: 4 points (shipped) and 3.
+std::shared_ptr<const rod::RodModel> with_points(const char* config, int points) {
+  std::ifstream in(test::config_path(config));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string t = text.str();
+  const std::size_t at = t.find("quadrature_points:");
+  EXPECT_NE(at, std::string::npos) << config;
+  t.replace(at, t.find('#', at) - at, "quadrature_points: " + std::to_string(points) + " ");
+  return rod::parse_model(t, config);
+}
+
+double quadrature_error(const char* config, int points, int reference_points, double rel_tol, double* motion) {
+  const auto m = with_points(config, points), ref = with_points(config, reference_points);
+  const std::vector<Eigen::VectorXd> inputs = babbling(*m, 7);
+  const SolverOptions o{.rel_tol = rel_tol, .abs_tol = rel_tol * 1e-2, .rate_abs_tol = rel_tol * 1e-2, .max_steps = 10000000};
+  Simulator a(m, o), b(ref, o);
+  const std::vector<Eigen::Vector3d> got = tips(a, inputs), reference = tips(b, inputs);
+  double err = 0.0;
+  *motion = 0.0;
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    err = std::max(err, (got[k] - reference[k]).norm());
+    *motion = std::max(*motion, (reference[k] - reference[0]).norm());
+  }
+  std::printf("%s: %d points against %d: max tip difference %.2f um over a motion of %.1f mm\n", config, points,
+              reference_points, err * 1e6, *motion * 1e3);
+  return err;
+}
+
+TEST(Quadrature, OneSectionThreePointsAgainstSix) {
+  double motion = 0;
+  const double e3 = quadrature_error(k1, 3, 6, 1e-8, &motion), e2 = quadrature_error(k1, 2, 6, 1e-8, &motion);
+  test::record("one_section_3_points_um", e3 * 1e6);
+  test::record("one_section_2_points_um", e2 * 1e6);
+  EXPECT_LT(e3, 3 * 13e-6);   // the README: 13 um
+  EXPECT_GT(e2, 1.7e-3 / 3);  // the README: 2 points 1.7 mm
+  EXPECT_LT(e2, 3 * 1.7e-3);
+}
+
+TEST(Quadrature, FourSectionsFourPointsAgainstEight) {
+  double motion = 0;
+  const double e4 = quadrature_error(k4, 4, 8, 1e-7, &motion), e3 = quadrature_error(k4, 3, 8, 1e-7, &motion);
+  test::record("four_sections_4_points_mm", e4 * 1e3);
+  test::record("four_sections_3_points_mm", e3 * 1e3);
+  EXPECT_LT(e4, 3 * 0.7e-3);   // the README: 0.7 mm
+  EXPECT_GT(e3, 2.1e-3 / 3);   // the README: 3 points 2.1 mm
+  EXPECT_LT(e3, 3 * 2.1e-3);
+}
 
 // The counters add up across input changes and resets (ARKStepReset keeps them; CVodeReInit does not).
 TEST(Integration, CountersAccumulateAcrossInputChangesAndResets) {

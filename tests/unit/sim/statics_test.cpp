@@ -4,6 +4,7 @@
 
 #include "rod/kinematics.hpp"
 #include "../rod/test_models.hpp"
+#include "record.hpp"
 
 #include <gtest/gtest.h>
 
@@ -31,7 +32,9 @@ TEST_P(ConstantCurvature, TendonGivesTheExactArc) {
     EXPECT_NEAR(r.q(3), axial, 1e-9 * std::abs(axial)) << "T = " << T;
     for (int i : {0, 1, 4, 5}) EXPECT_NEAR(r.q(i), 0.0, 1e-12 * kappa) << "strain " << i;
     if (T == 1.0) {
-      EXPECT_NEAR(kappa, 2.87, 0.005);  // T d/(EJ) = 2.87 1/m for the base section at 1 N
+      // the README's kappa = 2.874 1/m at 1 N, from the solver on the parsed model (not the test's own formula)
+      EXPECT_NEAR(r.q(2), 2.874, 5e-4);
+      test::record(std::string("kappa_1N_") + GetParam(), r.q(2));
     }
   }
 }

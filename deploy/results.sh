@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The long results of the README as regression tests: runs each group's command and compares what it wrote
+# with tests/results/expected.json (tests/results/results.py). The fast groups (physics, loop, the demo's
+# checked-in landing) run in deploy/test.sh.
+# Usage: deploy/results.sh [GROUP...]      GROUP = learning | demo (default: both; ~2 min + ~1.5 min on 2 cores)
+# Exit 1 if any number is outside its tolerance.
+set -uo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${BUILD_DIR:-$root/build}
+R="/usr/bin/python3 $root/tests/results/results.py"
+groups=("$@")
+[ ${#groups[@]} -gt 0 ] || groups=(learning demo)
+"$root/deploy/build.sh" || exit 1
+status=0
+for g in "${groups[@]}"; do
+  case $g in
+    learning)
+      "$root/services/learn/arm_study.sh" "$build" "$root/runs/learn-study" >"$root/runs/learn-study.log" 2>&1 \
+        || { echo "results: the learning study failed, see runs/learn-study.log"; status=1; continue; } ;;
+    demo)
+      (cd "$root" && "$build/bin/softloop-run" --scenario deploy/scenarios/demo.pbtxt --results-dir runs/demo) \
+        >"$root/runs/demo.log" 2>&1 || { echo "results: the demo failed, see runs/demo.log"; status=1; continue; } ;;
+    *) echo "results: unknown group '$g' (learning, demo)"; exit 2 ;;
+  esac
+  dir=$($R list "$g" | sed -n 's/.*results in \([^;]*\);.*/\1/p')
+  $R compare "$g" "$root/$dir" || status=1
+done
+exit $status
