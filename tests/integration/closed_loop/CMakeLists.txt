@@ -5,3 +5,7 @@ if(TARGET softloop::control_nodes AND TARGET softloop::planner_node)
     DEPS softloop::control_nodes softloop::planner_node softloop::cosim
     LABELS integration)
 endif()
+softloop_add_test(trainer_bus_test
+  SOURCES trainer_bus_test.cpp
+  DEPS softloop::control_nodes softloop::cosim
+  LABELS integration)

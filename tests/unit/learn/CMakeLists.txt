@@ -6,4 +6,4 @@ softloop_add_test(learn_test
 softloop_add_test(learn_cli_test SOURCES cli_test.cpp DEPS softloop::learn LABELS integration)
 add_dependencies(learn_cli_test softloop-learn)
 # On the physics library's single-section arm.
-softloop_add_test(learn_arm_test SOURCES arm_test.cpp DEPS softloop::learn softloop::sim softloop::rod LABELS integration)
+softloop_add_test(learn_arm_test SOURCES arm_test.cpp DEPS softloop::learn softloop::sim softloop::rod softloop::control_nodes LABELS integration)

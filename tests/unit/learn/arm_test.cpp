@@ -3,6 +3,9 @@
 // far better than the workspace size. (The full 70 s study is in the README.)
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "control/learned_models.hpp"
 #include "learn/babbling.hpp"
 #include "learn/evaluate.hpp"
 #include "learn/recorder.hpp"
@@ -55,6 +58,7 @@ TEST(Arm, BabblingRecordsTheArmAndBothForwardModelsPredictItInFreeRun) {
   o.hidden = 12;
   o.lm.epochs = 25;
   o.seed = 1;
+  double free_run_rss[2] = {0, 0};  // [m] forward1, forward2
   for (ModelKind kind : {ModelKind::forward1, ModelKind::forward2}) {
     o.kind = kind;
     const TrainedModel m = train_model(train, std::string(64, '0'), o);
@@ -63,7 +67,40 @@ TEST(Arm, BabblingRecordsTheArmAndBothForwardModelsPredictItInFreeRun) {
                 1e3 * e.one_step.rss_m, 1e3 * e.free_run.rss_m, 1e3 * extent(check));
     EXPECT_LT(e.free_run.rss_m, 0.25 * extent(check)) << to_string(kind);
     EXPECT_LT(e.one_step.rss_m, 0.02 * extent(check)) << to_string(kind);
+    free_run_rss[kind == ModelKind::forward1 ? 0 : 1] = e.free_run.rss_m;
   }
+  // The main learning finding (README, Learning): on this lightly damped arm the second-order model is clearly
+  // better in free run than the first-order one.
+  EXPECT_LT(3 * free_run_rss[1], free_run_rss[0]) << "forward2 is not clearly better than forward1 in free run";
+}
+
+// The paper's inverse model (x_i, x_{i+1}) -> tau_i learned on the arm, used through the controller's interface
+// (control::LearnedInverseModel): on unseen babbling it predicts the applied tensions far better than their mean.
+TEST(Arm, LearnedInverseModelPredictsTheAppliedTensionsOfUnseenBabbling) {
+  Arm arm;
+  const Dataset train = arm.babble(20.0, 1), check = arm.babble(5.0, 2);
+  TrainOptions o;
+  o.kind = ModelKind::inverse;
+  o.hidden = 12;
+  o.lm.epochs = 25;
+  o.seed = 1;
+  const control::LearnedInverseModel inverse(train_model(train, std::string(64, '0'), o));
+  EXPECT_EQ(inverse.order(), 1);
+  EXPECT_EQ(inverse.n_tendons(), 3);
+  const Eigen::VectorXd mean = check.tension.rowwise().mean();
+  double sq = 0, sq_mean = 0;
+  Eigen::VectorXd tau(3);
+  const Eigen::Index n = check.n_samples() - 1;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d x = check.tip_position.col(i), x_next = check.tip_position.col(i + 1);
+    inverse.tensions(x, x, x_next, tau);
+    sq += (tau - check.tension.col(i)).squaredNorm() / 3;
+    sq_mean += (mean - check.tension.col(i)).squaredNorm() / 3;
+  }
+  const double rms = std::sqrt(sq / n), rms_mean = std::sqrt(sq_mean / n);
+  std::printf("inverse on unseen babbling: rms %.3f N (the mean tension: %.3f N)\n", rms, rms_mean);
+  EXPECT_LT(rms, 0.3 * rms_mean);
+  EXPECT_LT(rms, 0.3);  // [N] of a 0-3 N range (the full 70 s study: 0.083 N, deploy/results.sh learning)
 }
 
 }  // namespace
