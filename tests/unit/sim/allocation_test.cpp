@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "../malloc_counter.hpp"  // after every other header: it defines malloc
 
 namespace softloop::sim {
