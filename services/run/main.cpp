@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <iostream>
+#include <set>
+#include <string>
 
 #include <unistd.h>
 
@@ -43,6 +45,9 @@ int main(int argc, char** argv) {
                  "print a free DDS domain, chosen as a run chooses it and reserved for process PID until that process "
                  "exits, and exit (tests that start services themselves)")
       ->check(CLI::PositiveNumber);
+  int reserve_count = 1;
+  cli.add_option("--reserve-count", reserve_count, "with --reserve-domain-for: how many distinct domains (printed on one line)")
+      ->check(CLI::Range(1, 16));
   std::string models_dir;
   cli.add_option("--models", models_dir,
                  "already-trained models (a TRAIN phase's RESULTS/PHASE/models folder): TRAIN phases are skipped");
@@ -68,7 +73,15 @@ int main(int argc, char** argv) {
   };
   if (reserve_for > 0) {
     try {
-      std::cout << orchestrate::choose_and_reserve_domain(reserve_for, domain_in_use) << std::endl;
+      std::set<unsigned> chosen;  // already ours: not again
+      std::string line;
+      for (int k = 0; k < reserve_count; ++k) {
+        const unsigned d = orchestrate::choose_and_reserve_domain(
+            reserve_for, [&](unsigned c) { return chosen.count(c) || domain_in_use(c); });
+        chosen.insert(d);
+        line += (k ? " " : "") + std::to_string(d);
+      }
+      std::cout << line << std::endl;
     } catch (const std::exception& e) {
       std::cerr << "softloop-run: " << e.what() << "\n";
       return 1;

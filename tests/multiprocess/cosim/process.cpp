@@ -1,5 +1,7 @@
 #include "process.hpp"
 
+#include "orchestrate/domain.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -15,7 +17,12 @@ namespace softloop::testing {
 
 namespace fs = std::filesystem;
 
-int private_domain() { return 1 + static_cast<int>(getpid() % 232); }
+// A free domain (never 0), reserved for this test process while it runs (orchestrate/domain.hpp), so parallel
+// tests and runs never share one.
+int private_domain() {
+  static const int d = static_cast<int>(orchestrate::choose_and_reserve_domain(getpid(), {}));
+  return d;
+}
 
 Process::Process(std::vector<std::string> argv, std::string log_path) : log_path_(std::move(log_path)) {
   name_ = fs::path(argv.at(0)).filename().string();

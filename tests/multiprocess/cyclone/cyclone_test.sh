@@ -5,7 +5,7 @@
 # usage: cyclone_test.sh CYCLONE_READER BIN_DIR SOURCE_DIR
 set -euo pipefail
 reader=$1 bin=$2 src=$3
-domain=$(( $$ % 233 ))
+domain=$("$bin/softloop-run" --reserve-domain-for $$)  # free, reserved while we run
 tmp=$(mktemp -d)
 pids=()
 cleanup() {

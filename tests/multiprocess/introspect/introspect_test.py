@@ -16,7 +16,9 @@ import tempfile
 import time
 
 CASE, BIN, PROBE = sys.argv[1], sys.argv[2], sys.argv[3]
-DOMAIN = os.getpid() % 233
+# a free domain, reserved for this process while it runs
+DOMAIN = int(subprocess.run([os.path.join(BIN, "softloop-run"), "--reserve-domain-for", str(os.getpid())],
+                            check=True, capture_output=True, text=True).stdout)
 TOPIC_BIN = os.path.join(BIN, "softloop-topic")
 RECORD_BIN = os.path.join(BIN, "softloop-record")
 started = []

@@ -2,7 +2,7 @@
 # usage: replay_test.sh BIN_DIR SOURCE_DIR
 set -euo pipefail
 bin=$1 src=$2
-d1=$(( $$ % 233 )) d2=$(( ($$ + 1) % 233 )) d3=$(( ($$ + 2) % 233 ))
+read -r d1 d2 d3 < <("$bin/softloop-run" --reserve-domain-for $$ --reserve-count 3)  # free, reserved while we run
 tmp=$(mktemp -d)
 pids=()
 cleanup() {
