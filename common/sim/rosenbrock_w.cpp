@@ -27,6 +27,7 @@ constexpr double kSafety = 0.9, kMaxGrowth = 4.0, kMinShrink = 0.2;
 RosenbrockW::RosenbrockW(int size) {
   for (auto& k : k_) k = Eigen::VectorXd::Zero(size);
   Y_ = f_ = Wv_ = acc_ = err_ = Eigen::VectorXd::Zero(size);
+  w_ = Eigen::ArrayXd::Zero(size);
 }
 
 std::string RosenbrockW::integrate(WProblem& p, double& t, Eigen::VectorXd& y, double t_end, double rtol,
@@ -76,8 +77,8 @@ std::string RosenbrockW::integrate(WProblem& p, double& t, Eigen::VectorXd& y, d
         err_ += (kB[i] - kBhat[i]) * k_[i];
       }
       // weighted RMS norm, weights from the larger of |y_n| and |y_n+1|
-      const Eigen::ArrayXd w = rtol * y.array().abs().max(Y_.array().abs()) + atol.array();
-      err = std::sqrt((err_.array() / w).square().mean());
+      w_ = rtol * y.array().abs().max(Y_.array().abs()) + atol.array();  // into preallocated storage
+      err = std::sqrt((err_.array() / w_).square().mean());
       ok = std::isfinite(err);
     }
     if (!ok) {

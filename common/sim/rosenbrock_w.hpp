@@ -53,6 +53,7 @@ class RosenbrockW {
 
  private:
   Eigen::VectorXd k_[4], Y_, f_, Wv_, acc_, err_;
+  Eigen::ArrayXd w_;  // error weights
   double h_ = 0.0;
   WStats stats_;
 };

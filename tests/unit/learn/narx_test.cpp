@@ -40,8 +40,9 @@ TEST(Narx, FirstOrderLinearSystemLearnedToNearMachinePrecision) {
               e.free_run.rmse_m, range);
   // A tansig network only approaches a linear map as its hidden activations shrink, so the attainable
   // error is set by that curvature and trainlm's min_grad, not by round-off: ~1e-7 of the range.
-  EXPECT_LT(m.report.train_mse(), 1e-12);
-  EXPECT_LT(e.one_step.rmse_m, 1e-6 * range);
+  // The README: one-step rms ~2e-7 of the range, train mse ~1e-13 (asserted within 3x).
+  EXPECT_LT(m.report.train_mse(), 3e-13);
+  EXPECT_LT(e.one_step.rmse_m, 6e-7 * range);
   EXPECT_LT(e.free_run.rmse_m, 1e-5 * range);
 }
 
@@ -60,7 +61,7 @@ TEST(Narx, SecondOrderModelPredictsLightlyDampedSystemBetterInFreeRun) {
   const ForwardEvaluation e1 = evaluate_forward(m1, check), e2 = evaluate_forward(m2, check);
   std::printf("oscillator free-run rss: first order %.3g m, second order %.3g m (one-step %.3g / %.3g m)\n",
               e1.free_run.rss_m, e2.free_run.rss_m, e1.one_step.rss_m, e2.one_step.rss_m);
-  EXPECT_LT(e2.free_run.rss_m * 5.0, e1.free_run.rss_m);
+  EXPECT_LT(e2.free_run.rss_m * 16.0 / 3.0, e1.free_run.rss_m);  // the README: ~16x smaller (asserted within 3x)
   EXPECT_LT(e2.one_step.rss_m * 5.0, e1.one_step.rss_m);
 }
 

@@ -150,9 +150,9 @@ TEST(Quadrature, OneSectionThreePointsAgainstSix) {
   const double e3 = quadrature_error(k1, 3, 6, 1e-8, &motion), e2 = quadrature_error(k1, 2, 6, 1e-8, &motion);
   test::record("one_section_3_points_um", e3 * 1e6);
   test::record("one_section_2_points_um", e2 * 1e6);
-  EXPECT_LT(e3, 3 * 13e-6);   // the README: 13 um
-  EXPECT_GT(e2, 1.7e-3 / 3);  // the README: 2 points 1.7 mm
-  EXPECT_LT(e2, 3 * 1.7e-3);
+  EXPECT_LT(e3, 3 * 8.3e-6);   // the README: 8.3 um
+  EXPECT_GT(e2, 1.09e-3 / 3);  // the README: 2 points 1.09 mm
+  EXPECT_LT(e2, 3 * 1.09e-3);
 }
 
 TEST(Quadrature, FourSectionsFourPointsAgainstEight) {
@@ -160,9 +160,9 @@ TEST(Quadrature, FourSectionsFourPointsAgainstEight) {
   const double e4 = quadrature_error(k4, 4, 8, 1e-7, &motion), e3 = quadrature_error(k4, 3, 8, 1e-7, &motion);
   test::record("four_sections_4_points_mm", e4 * 1e3);
   test::record("four_sections_3_points_mm", e3 * 1e3);
-  EXPECT_LT(e4, 3 * 0.7e-3);   // the README: 0.7 mm
-  EXPECT_GT(e3, 2.1e-3 / 3);   // the README: 3 points 2.1 mm
-  EXPECT_LT(e3, 3 * 2.1e-3);
+  EXPECT_LT(e4, 3 * 0.38e-3);  // the README: 0.38 mm
+  EXPECT_GT(e3, 0.64e-3 / 3);  // the README: 3 points 0.64 mm
+  EXPECT_LT(e3, 3 * 0.64e-3);
 }
 
 // The counters add up across input changes and resets (ARKStepReset keeps them; CVodeReInit does not).

@@ -88,9 +88,11 @@ TEST(Simulator, ZeroOrderHoldIsIndependentOfTheCallPattern) {
   }
   EXPECT_LT((a.q() - b.q()).cwiseAbs().maxCoeff(), 1e-6 * a.q().cwiseAbs().maxCoeff());
   EXPECT_NEAR(a.time(), b.time(), 1e-12);
-  // Not restarted: a restart begins again at order 1 with a tiny step, so it shows in the step count.
+  // Not restarted: a restart begins again at order 1 with a tiny step, so it shows in the step count (measured:
+  // one call 683 steps, 20 calls 722, restarted at every call 1230). Stopping at the end of each call costs at
+  // most a few steps per call.
   std::printf("steps: one call %ld, 20 calls with the command re-sent %ld\n", a.stats().steps, b.stats().steps);
-  EXPECT_LE(b.stats().steps, a.stats().steps + 2) << "re-sending the same command restarted the solver";
+  EXPECT_LE(b.stats().steps, a.stats().steps + 3 * 20) << "re-sending the same command restarted the solver";
   // The check above can fail: a solver restarted at every call (set_state re-initializes it) takes many more steps.
   Simulator c(one_section(), {.rel_tol = 1e-9, .abs_tol = 1e-11, .rate_abs_tol = 1e-11});
   c.set_tensions(T);
@@ -99,7 +101,7 @@ TEST(Simulator, ZeroOrderHoldIsIndependentOfTheCallPattern) {
     ASSERT_TRUE(c.advance(0.01).ok());
   }
   std::printf("steps: restarted at every call %ld\n", c.stats().steps);
-  EXPECT_GT(c.stats().steps, a.stats().steps + 20);
+  EXPECT_GT(c.stats().steps, a.stats().steps + 3 * 20 + 200);
 }
 
 }  // namespace

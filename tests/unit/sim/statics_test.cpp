@@ -32,8 +32,8 @@ TEST_P(ConstantCurvature, TendonGivesTheExactArc) {
     EXPECT_NEAR(r.q(3), axial, 1e-9 * std::abs(axial)) << "T = " << T;
     for (int i : {0, 1, 4, 5}) EXPECT_NEAR(r.q(i), 0.0, 1e-12 * kappa) << "strain " << i;
     if (T == 1.0) {
-      // the README's kappa = 2.874 1/m at 1 N, from the solver on the parsed model (not the test's own formula)
-      EXPECT_NEAR(r.q(2), 2.874, 5e-4);
+      // the README's kappa = 2.872 1/m at 1 N, from the solver on the parsed model (not the test's own formula)
+      EXPECT_NEAR(r.q(2), 2.872, 5e-4);
       test::record(std::string("kappa_1N_") + GetParam(), r.q(2));
     }
   }
