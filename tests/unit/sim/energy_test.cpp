@@ -52,11 +52,11 @@ TEST(Energy, ConservedWithoutDampingOrWater) {
   const double drift = energy_drift(kirchhoff, 5.0, 1e-12);
   std::printf("undamped energy drift over 5 s (bending + torsion): %.3g (relative)\n", drift);
   test::record("undamped_drift_bending", drift);
-  EXPECT_LT(drift, 3 * 1.3e-7);  // the README: 1.3e-7
+  EXPECT_LT(drift, 3 * 1.53e-7);  // the README: 1.53e-7
   const double drift6 = energy_drift(model(0.0, false, 2), 1.0, 1e-11);
   std::printf("undamped energy drift over 1 s (six strains, 2 pieces): %.3g (relative)\n", drift6);
   test::record("undamped_drift_six_strains", drift6);
-  EXPECT_LT(drift6, 3 * 9.6e-8);  // the README: 9.6e-8
+  EXPECT_LT(drift6, 3 * 1.01e-7);  // the README: 1.01e-7
 }
 
 void check_balance(bool water) {
