@@ -156,6 +156,7 @@ PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const Ph
   }
 
   std::optional<Clock::time_point> physics_done;
+  std::map<std::string, Clock::time_point> terminated_at;  // when the phase's end sent each one SIGTERM
   auto last_progress = Clock::now();
   while (r.error.empty()) {
     if (app::stop_requested()) {
@@ -182,8 +183,16 @@ PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const Ph
           }
         } else if (since > 1.0) {
           group.terminate(p.name);
+          terminated_at.emplace(p.name, Clock::now());
         }
       }
+      // One that ignores SIGTERM for the whole grace is killed below (stop_all) and the phase fails naming it.
+      bool overdue = false;
+      for (const auto& p : group.statuses()) {
+        const auto t = terminated_at.find(p.name);
+        if (p.running && t != terminated_at.end() && Clock::now() - t->second > grace) overdue = true;
+      }
+      if (overdue) break;
     }
     if (o.progress && seconds_since(last_progress) >= o.progress_period_s) {
       last_progress = Clock::now();

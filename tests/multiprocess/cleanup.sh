@@ -10,14 +10,11 @@
 shm_snapshot() { ls -1 /dev/shm | sort >"$1"; }
 
 pids_alive() {
-  local pid rest member
   [ -s "$1" ] || return 0
-  while read -r pid rest; do
-    [ -n "$pid" ] || continue
-    for member in $( (kill -0 "$pid" 2>/dev/null && echo "$pid"; pgrep -g "$pid") | sort -u); do
-      echo "$member (${rest:-?})"
-    done
-  done <"$1"
+  # one pass over the process table: every live process whose pid or process group is a listed pid
+  ps -e -o pid=,pgid= | awk 'NR == FNR { name[$1] = $3 == "" ? $2 : $2 " " $3; next }
+                             ($1 in name) { print $1 " (" name[$1] ")"; next }
+                             ($2 in name) { print $1 " (child of " name[$2] ")" }' "$1" -
 }
 
 shm_held() { grep -qsF -- "$1" /proc/[0-9]*/maps || ls -l /proc/[0-9]*/fd 2>/dev/null | grep -qF -- "$1"; }
