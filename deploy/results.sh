@@ -11,6 +11,7 @@ R="/usr/bin/python3 $root/tests/results/results.py"
 groups=("$@")
 [ ${#groups[@]} -gt 0 ] || groups=(learning demo)
 "$root/deploy/build.sh" || exit 1
+mkdir -p "$root/runs"
 status=0
 for g in "${groups[@]}"; do
   case $g in
