@@ -7,6 +7,8 @@ exp=$1 case=$2
 here=$(cd "$(dirname "$0")" && pwd)
 fake=$here/../orchestrate/fake_service.sh
 dir=$(mktemp -d "/tmp/softloop-experiment-$case-XXXXXX")
+. "$here/../cleanup.sh"
+shm_snapshot "$dir/shm-before"
 fail() { echo "experiment.$case: FAIL: $*" >&2; echo "--- output"; cat "$dir"/out* "$dir"/err* 2>/dev/null | tail -40; exit 1; }
 cleanup() { rm -rf "$dir"; }
 trap cleanup EXIT
@@ -148,4 +150,7 @@ case $case in
 esac
 left=$(ours)
 [ -z "$left" ] || fail "processes left running: $left"
+: >"$dir/no-pids"
+left=$(cleanup_problems "$dir/no-pids" "$dir/shm-before" 0)
+[ -z "$left" ] || fail "$left"
 echo "experiment.$case: ok"

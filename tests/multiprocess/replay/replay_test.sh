@@ -4,6 +4,8 @@ set -euo pipefail
 bin=$1 src=$2
 read -r d1 d2 d3 < <("$bin/softloop-run" --reserve-domain-for $$ --reserve-count 3)  # free, reserved while we run
 tmp=$(mktemp -d)
+. "$(cd "$(dirname "$0")" && pwd)/../cleanup.sh"
+shm_snapshot "$tmp/shm-before"
 pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
@@ -65,4 +67,7 @@ rc=0; "$bin/softloop-replay" "$tmp/run.db" --domain "$d3" --log-level error > "$
 wait "$ph" || true
 cat "$tmp/replay3.json"
 [ "$rc" -eq 1 ] && grep -q '"reproduced":false' "$tmp/replay3.json"
-echo "ok: 200 RobotStates reproduced bit for bit; another plant detected"
+printf '%s replay-test\n' "${pids[@]}" > "$tmp/pids"
+left=$(cleanup_problems "$tmp/pids" "$tmp/shm-before")
+[ -z "$left" ] || { echo "FAIL: $left"; exit 1; }
+echo "ok: 200 RobotStates reproduced bit for bit; another plant detected; nothing left running or in /dev/shm"

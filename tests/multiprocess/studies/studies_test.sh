@@ -9,6 +9,8 @@
 set -u
 exp=$1 src=$2
 dir=$(mktemp -d "/tmp/softloop-studies-XXXXXX")
+. "$(cd "$(dirname "$0")" && pwd)/../cleanup.sh"
+shm_snapshot "$dir/shm-before"
 fail() { echo "studies.quick: FAIL: $*" >&2; tail -30 "$dir"/out* 2>/dev/null; exit 1; }
 cleanup() { rm -rf "$dir"; }
 trap cleanup EXIT
@@ -58,4 +60,7 @@ for noise in ("0", "0.001"):
 EOP
 left=$(pgrep -f -- "$dir" || true)
 [ -z "$left" ] || fail "processes left running: $left"
+: >"$dir/no-pids"
+left=$(cleanup_problems "$dir/no-pids" "$dir/shm-before" 0)
+[ -z "$left" ] || fail "$left"
 echo "studies.quick: ok"
