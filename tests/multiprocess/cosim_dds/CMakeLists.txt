@@ -1,2 +1,2 @@
 # Real Fast DDS in one process: conversions, XML profiles, a lockstep run over DDS against the in-memory bus.
-softloop_add_test(cosim_dds_test SOURCES cosim_dds_test.cpp DEPS softloop::dds LABELS multiprocess)
+softloop_add_test(cosim_dds_test SOURCES cosim_dds_test.cpp DEPS softloop::dds softloop::orchestrate LABELS multiprocess)

@@ -19,8 +19,10 @@
 #include "cosim/in_memory_bus.hpp"
 #include "cosim/participant.hpp"
 #include "dds/convert.hpp"
+#include "dds/domain_probe.hpp"
 #include "dds/dds_transport.hpp"
 #include "dds/qos.hpp"
+#include "orchestrate/domain.hpp"
 
 namespace softloop::dds {
 namespace {
@@ -105,13 +107,30 @@ TEST(DdsConvert, RefusesWhatTheWireTypeCannotHold) {
   EXPECT_THROW(to_idl(c), std::invalid_argument);
 }
 
+// A free domain reserved for this test process while it runs (orchestrate/domain.hpp): parallel tests never share it.
+int free_domain() {
+  static const int d = static_cast<int>(orchestrate::choose_and_reserve_domain(getpid(), {}));
+  return d;
+}
+
+// softloop-run's busy-domain check: a discovery probe sees any participant on the domain, a UDP-only one too.
+TEST(DomainProbe, SeesAUdpOnlyParticipantAndNothingOnAFreeDomain) {
+  const int d = free_domain();
+  EXPECT_FALSE(participants_on_domain(static_cast<unsigned>(d), std::chrono::milliseconds(500)));
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  auto* other = factory->create_participant(d, default_participant_qos());  // UDPv4 only: no /dev/shm port files
+  ASSERT_NE(other, nullptr);
+  EXPECT_TRUE(participants_on_domain(static_cast<unsigned>(d), std::chrono::milliseconds(2000)));
+  factory->delete_participant(other);
+}
+
 TEST(DdsProfiles, XmlProfilesLoadAndAgreeWithTheQosInCode) {
   load_profiles(std::string(SOFTLOOP_SOURCE_DIR) + "/deploy/dds/softloop-profiles.xml");
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos pq;
   ASSERT_EQ(factory->get_participant_qos_from_profile("softloop.participant", pq), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
   EXPECT_FALSE(pq.transport().use_builtin_transports);
-  auto* participant = factory->create_participant(1 + static_cast<int>(getpid() % 232), fdds::PARTICIPANT_QOS_DEFAULT);
+  auto* participant = factory->create_participant(free_domain(), fdds::PARTICIPANT_QOS_DEFAULT);
   ASSERT_NE(participant, nullptr);
   auto* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   auto* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -218,7 +237,7 @@ TEST(DdsLockstep, SameStatesOverDdsAsOverTheInMemoryBus) {
   cosim::InMemoryBus bus;
   const auto reference = lockstep_run([&](const std::string& n) { return bus.connect(n); }, "mem");
   DomainOptions d;
-  d.domain_id = 1 + static_cast<int>(getpid() % 232);
+  d.domain_id = free_domain();
   const auto over_dds = lockstep_run([&](const std::string&) { return make_transport(d); },
                                      "dds" + std::to_string(getpid()));
   ASSERT_EQ(reference.size(), 30u);
