@@ -2,14 +2,15 @@
 # The long results of the README as regression tests: runs each group's command and compares what it wrote
 # with tests/results/expected.json (tests/results/results.py). The fast groups (physics, loop, the demo's
 # checked-in landing) run in deploy/test.sh.
-# Usage: deploy/results.sh [GROUP...]      GROUP = learning | demo (default: both; ~2 min + ~1.5 min on 2 cores)
+# Usage: deploy/results.sh [GROUP...]      GROUP = learning | demo | bench (default: all three; on an idle
+#                                         2-core machine about 3.5 min + 1.5 min + 1 min)
 # Exit 1 if any number is outside its tolerance.
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
 R="/usr/bin/python3 $root/tests/results/results.py"
 groups=("$@")
-[ ${#groups[@]} -gt 0 ] || groups=(learning demo)
+[ ${#groups[@]} -gt 0 ] || groups=(learning demo bench)
 "$root/deploy/build.sh" || exit 1
 mkdir -p "$root/runs"
 status=0
@@ -21,7 +22,12 @@ for g in "${groups[@]}"; do
     demo)
       (cd "$root" && "$build/bin/softloop-run" --scenario deploy/scenarios/demo.pbtxt --results-dir runs/demo) \
         >"$root/runs/demo.log" 2>&1 || { echo "results: the demo failed, see runs/demo.log"; status=1; continue; } ;;
-    *) echo "results: unknown group '$g' (learning, demo)"; exit 2 ;;
+    bench)
+      mkdir -p "$root/runs/physics-bench"
+      "$build/bin/physics_bench" --benchmark_filter=Babbling --benchmark_out="$root/runs/physics-bench/physics_bench.json" \
+        --benchmark_out_format=json >"$root/runs/physics-bench.log" 2>&1 \
+        || { echo "results: physics_bench failed, see runs/physics-bench.log"; status=1; continue; } ;;
+    *) echo "results: unknown group '$g' (learning, demo, bench)"; exit 2 ;;
   esac
   dir=$($R list "$g" | sed -n 's/.*results in \([^;]*\);.*/\1/p')
   $R compare "$g" "$root/$dir" || status=1

@@ -3,7 +3,8 @@
 
 expected.json holds
   groups   NAME -> {command: what makes the group's results, dir: where it writes them, test: where it runs}
-  results  ID -> {group, file (in the group's dir), path (dotted, into the file's JSON), scale, unit,
+  results  ID -> {group, file (in the group's dir), path (dotted, into the file's JSON; "name=N" picks the
+                  element of a list whose "name" is N, as in a Google Benchmark report), scale, unit,
                   value (expected, in unit), tolerance (absolute, in unit), digits (printed in the README)}
   checks   [{group, expr (Python over {ID} values), why}]: relations a finding rests on (closed < open loop)
   tables   NAME -> {header: [...], rows: [[cell, ...]]}: a cell's {ID} is the result's value to its digits
@@ -78,7 +79,12 @@ def lookup(doc, path):
         return gtest_property(doc, path)
     node = doc
     for key in path.split("."):
-        if isinstance(node, dict) and key in node:
+        if isinstance(node, list) and key.startswith("name="):  # the element whose "name" is the rest
+            found = [e for e in node if isinstance(e, dict) and e.get("name") == key[5:]]
+            if not found:
+                raise ValueError(f"no element named '{key[5:]}' (path {path})")
+            node = found[0]
+        elif isinstance(node, dict) and key in node:
             node = node[key]
         elif isinstance(node, list) and key.isdigit() and int(key) < len(node):
             node = node[int(key)]
