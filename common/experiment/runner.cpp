@@ -362,9 +362,8 @@ RunOutcome run_experiment(const Design& d, const RunConfig& c) {
         scenario_file = (fs::path(results) / p.scenario()).string();
         log = (fs::path(results) / p.log()).string();
       }
-      // Each softloop-run derives its private DDS domain from its own pid (orchestrate::run_domain), as every
-      // other softloop-run does: concurrent points have distinct pids, and nothing here sits next to another
-      // process' pid-derived domain.
+      // Each softloop-run chooses a free DDS domain and reserves it while it runs (orchestrate/domain.hpp), so
+      // concurrent points never share one.
       if (task.kind != Kind::evaluation) argv = run_argv(c, scenario_file);
       try {
         group.start({name, argv, log});
