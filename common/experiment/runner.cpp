@@ -78,8 +78,10 @@ std::string duration_text(double s) {
   return b;
 }
 
+// softloop-run on the scenario; every process it starts is listed in `pids` beside the scenario (--pid-file).
 std::vector<std::string> run_argv(const RunConfig& c, const std::string& scenario_file) {
-  std::vector<std::string> argv{c.run_program, "--scenario", scenario_file};
+  std::vector<std::string> argv{c.run_program, "--scenario", scenario_file, "--pid-file",
+                                (fs::path(scenario_file).parent_path() / "pids").string()};
   if (!c.point_plots) argv.push_back("--no-plots");
   return argv;
 }

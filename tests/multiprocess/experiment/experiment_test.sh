@@ -150,7 +150,8 @@ case $case in
 esac
 left=$(ours)
 [ -z "$left" ] || fail "processes left running: $left"
-: >"$dir/no-pids"
-left=$(cleanup_problems "$dir/no-pids" "$dir/shm-before" 0)
+# every process any softloop-run of the experiment started (its --pid-file beside each scenario), and /dev/shm
+find "$dir" -name pids -exec cat {} + >"$dir/all-pids" 2>/dev/null
+left=$(cleanup_problems "$dir/all-pids" "$dir/shm-before")
 [ -z "$left" ] || fail "$left"
 echo "experiment.$case: ok"

@@ -60,7 +60,8 @@ for noise in ("0", "0.001"):
 EOP
 left=$(pgrep -f -- "$dir" || true)
 [ -z "$left" ] || fail "processes left running: $left"
-: >"$dir/no-pids"
-left=$(cleanup_problems "$dir/no-pids" "$dir/shm-before" 0)
+find "$dir" -name pids -exec cat {} + >"$dir/all-pids" 2>/dev/null  # every process of every softloop-run
+[ -s "$dir/all-pids" ] || fail "no softloop-run listed the processes it started"
+left=$(cleanup_problems "$dir/all-pids" "$dir/shm-before")
 [ -z "$left" ] || fail "$left"
 echo "studies.quick: ok"
