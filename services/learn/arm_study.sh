@@ -4,7 +4,8 @@
 # Usage: services/learn/arm_study.sh [BUILD_DIR] [OUT_DIR]      (defaults: build, runs/learn-study)
 # Machine-readable results in OUT_DIR (each a tool's JSON report): train-KIND.json, eval-DATA-KIND.json
 # (DATA = babble-test | step | periodic; KIND = forward1 | forward2, and inverse on babble-test),
-# compare-DATA.json (the first-order physics against the full model); tests/results/expected.json, group
+# compare-DATA.json (the first-order physics against the full model), babble-step-physics1.json (its run's
+# report: the workspace extent); tests/results/expected.json, group
 # learning, compares them (deploy/results.sh learning).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -25,7 +26,7 @@ $L babble --model "$M" --signal step --duration 6 --settle 5 --base 1 --tendon 0
 $L babble --model "$M" --signal periodic --duration 6 --settle 5 --base 1 --tendon 0 --period 2 --amplitude 1.5 --out periodic.pb 2>/dev/null | last
 
 # the same inputs on the first-order physics (M q_ddot dropped, paper eq. 3)
-$L babble --model "$M" --signal step --duration 6 --settle 5 --base 1 --tendon 0 --step-time 2 --amplitude 1 --dynamics first_order --out step-physics1.pb 2>/dev/null | last
+$L babble --model "$M" --signal step --duration 6 --settle 5 --base 1 --tendon 0 --step-time 2 --amplitude 1 --dynamics first_order --out step-physics1.pb 2>/dev/null | last | tee babble-step-physics1.json
 $L babble --model "$M" --signal periodic --duration 6 --settle 5 --base 1 --tendon 0 --period 2 --amplitude 1.5 --dynamics first_order --out periodic-physics1.pb 2>/dev/null | last
 
 echo "== training (7000 samples, LM, 70:15:15 dividerand, <= 100 epochs)"
