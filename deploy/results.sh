@@ -2,15 +2,15 @@
 # The long results of the README as regression tests: runs each group's command and compares what it wrote
 # with tests/results/expected.json (tests/results/results.py). The fast groups (physics, loop, the demo's
 # checked-in landing) run in deploy/test.sh.
-# Usage: deploy/results.sh [GROUP...]      GROUP = learning | demo | bench (default: all three; on an idle
-#                                         2-core machine about 3.5 min + 1.5 min + 1 min)
+# Usage: deploy/results.sh [GROUP...]      GROUP = learning | demo | bench | control (default: all four; on an
+#                                         idle 2-core machine about 3.5 min + 1.5 min + 1 min + 15 s)
 # Exit 1 if any number is outside its tolerance.
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
 R="/usr/bin/python3 $root/tests/results/results.py"
 groups=("$@")
-[ ${#groups[@]} -gt 0 ] || groups=(learning demo bench)
+[ ${#groups[@]} -gt 0 ] || groups=(learning demo bench control)
 "$root/deploy/build.sh" || exit 1
 mkdir -p "$root/runs"
 status=0
@@ -27,7 +27,11 @@ for g in "${groups[@]}"; do
       "$build/bin/physics_bench" --benchmark_filter=Babbling --benchmark_out="$root/runs/physics-bench/physics_bench.json" \
         --benchmark_out_format=json >"$root/runs/physics-bench.log" 2>&1 \
         || { echo "results: physics_bench failed, see runs/physics-bench.log"; status=1; continue; } ;;
-    *) echo "results: unknown group '$g' (learning, demo, bench)"; exit 2 ;;
+    control)
+      mkdir -p "$root/runs/control-bench"
+      "$build/bin/control_bench" >"$root/runs/control-bench/control_bench.out" 2>&1 \
+        || { echo "results: control_bench failed, see runs/control-bench/control_bench.out"; status=1; continue; } ;;
+    *) echo "results: unknown group '$g' (learning, demo, bench, control)"; exit 2 ;;
   esac
   dir=$($R list "$g" | sed -n 's/.*results in \([^;]*\);.*/\1/p')
   $R compare "$g" "$root/$dir" || status=1
