@@ -10,7 +10,7 @@ packages=(
   libsundials-dev                                           # SUNDIALS 6.4 (ARKODE, CVODE, KINSOL)
   libprotobuf-dev protobuf-compiler                         # Protobuf 3.21
   libspdlog-dev libcli11-dev                                # logging, command lines
-  libssl-dev                                                # OpenSSL 3.0 (SHA-256 of datasets)
+  libssl-dev openssl                                        # OpenSSL 3.0: SHA-256 of datasets; DDS Security files
   libsqlite3-dev                                            # SQLite 3.40: softloop-record's files
   cyclonedds-dev cyclonedds-tools                           # Cyclone DDS 0.10 + idlc: the interoperability test
   libgtest-dev libgmock-dev libbenchmark-dev                # tests and benchmarks

@@ -15,6 +15,10 @@ void add_service_options(CLI::App& cli, ServiceOptions& o) {
         return s.empty() || s.size() > 31 ? std::string("must have 1 to 31 characters") : std::string();
       })
       ->capture_default_str();
+  cli.add_option("--security", o.domain.security_dir,
+                 "DDS Security identity folder made by deploy/security/make-security.sh (e.g. SEC/physics); "
+                 "default: unsecured")
+      ->check(CLI::ExistingDirectory);
   cli.add_option("--timeout", o.timeout_s, "[s] wall time without progress before a lockstep run fails")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

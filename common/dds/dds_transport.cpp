@@ -22,6 +22,7 @@
 
 #include "dds/convert.hpp"
 #include "dds/qos.hpp"
+#include "security/security.hpp"
 
 namespace softloop::dds {
 
@@ -116,9 +117,17 @@ class DdsTransport final : public cosim::Transport {
       pqos = default_participant_qos();
     }
     pqos.name(options.participant_name);
+    if (!options.security_dir.empty()) {
+      security::enable(options.security_dir, pqos);
+      refusal_ = " (refused by the DDS Security permissions of --security " + options.security_dir + ")";
+    }
     participant_ = factory->create_participant(options.domain_id, pqos);
     if (!participant_) {
-      throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(options.domain_id));
+      throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(options.domain_id) +
+                               (options.security_dir.empty()
+                                    ? std::string()
+                                    : " (DDS Security refused the identity in " + options.security_dir +
+                                          ": see the log above)"));
     }
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -138,7 +147,7 @@ class DdsTransport final : public cosim::Transport {
       q = default_writer_qos(topic);
     }
     writers_[i] = publisher_->create_datawriter(topic_for(topic), q, nullptr);
-    if (!writers_[i]) throw std::runtime_error("cannot create a DataWriter for " + name_of(topic));
+    if (!writers_[i]) throw std::runtime_error("cannot create a DataWriter for " + name_of(topic) + refusal_);
   }
 
   void subscribe(cosim::Topic topic, Handler handler) override {
@@ -150,7 +159,7 @@ class DdsTransport final : public cosim::Transport {
     }
     listeners_[i] = std::make_unique<Listener>(topic, std::move(handler), bad_);
     readers_[i] = subscriber_->create_datareader(topic_for(topic), q, listeners_[i].get());
-    if (!readers_[i]) throw std::runtime_error("cannot create a DataReader for " + name_of(topic));
+    if (!readers_[i]) throw std::runtime_error("cannot create a DataReader for " + name_of(topic) + refusal_);
   }
 
   void publish(const cosim::Message& message) override {
@@ -211,6 +220,7 @@ class DdsTransport final : public cosim::Transport {
   }
 
   int domain_id_;
+  std::string refusal_;  // appended to an endpoint creation error when DDS Security is on
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

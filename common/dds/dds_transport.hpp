@@ -20,6 +20,7 @@ struct DomainOptions {
   int domain_id = 0;            // [-] DDS domain, 0..232
   std::string profiles_file;    // optional XML profiles file, loaded in addition to FASTRTPS_DEFAULT_PROFILES_FILE
   std::string participant_name = "softloop";  // shown by DDS tools
+  std::string security_dir;     // DDS Security identity folder (security/security.hpp); empty: unsecured
 };
 
 // Throws std::runtime_error naming the domain, file or topic when Fast DDS refuses (bad domain id, unreadable

@@ -20,6 +20,7 @@
 #include <fastrtps/types/TypeObjectFactory.h>
 
 #include "introspect/raw_type.hpp"
+#include "security/security.hpp"
 #include "introspect/type_description.hpp"
 
 namespace softloop::introspect {
@@ -161,16 +162,22 @@ struct Observer::Impl : fdds::DomainParticipantListener {
   }
 };
 
-Observer::Observer(int domain_id, const std::string& name) : impl_(std::make_unique<Impl>()) {
+Observer::Observer(int domain_id, const std::string& name, const std::string& security_dir)
+    : impl_(std::make_unique<Impl>()) {
   if (domain_id < 0 || domain_id > 232) throw std::runtime_error("--domain = " + std::to_string(domain_id) + ": must be in 0..232");
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos q = factory->get_default_participant_qos();
   q.name(name);
   q.transport().use_builtin_transports = false;
   q.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  if (!security_dir.empty()) security::enable(security_dir, q);
   fdds::StatusMask mask = fdds::StatusMask::none();  // data and matching go to the readers' own listeners
   impl_->participant = factory->create_participant(domain_id, q, impl_.get(), mask);
-  if (!impl_->participant) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
+  if (!impl_->participant) {
+    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id) +
+                             (security_dir.empty() ? std::string()
+                                                   : " (DDS Security refused the identity in " + security_dir + ")"));
+  }
 }
 
 Observer::~Observer() { close(); }

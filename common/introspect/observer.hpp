@@ -53,8 +53,9 @@ class Observer {
  public:
   using OnSample = std::function<void(Received&&)>;
 
-  // Throws std::runtime_error naming the domain when no participant can be created.
-  explicit Observer(int domain_id, const std::string& participant_name);
+  // `security_dir`: a DDS Security identity folder (security/security.hpp), empty: unsecured. Throws
+  // std::runtime_error naming the domain (or the security folder) when no participant can be created.
+  Observer(int domain_id, const std::string& participant_name, const std::string& security_dir = {});
   ~Observer();
   Observer(const Observer&) = delete;
   Observer& operator=(const Observer&) = delete;

@@ -39,6 +39,11 @@ namespace {
 
 std::string num(double v) { return app::number(v); }
 
+// --security DIR/IDENTITY when the run is secured (the identities of deploy/security/make-security.sh).
+void security(std::vector<std::string>& a, const PhaseContext& ctx, const std::string& identity) {
+  if (!ctx.security_dir.empty()) a.insert(a.end(), {"--security", (fs::path(ctx.security_dir) / identity).string()});
+}
+
 std::string program(const Launch& l, const PhaseContext& ctx, const std::string& name) {
   if (l.has_program()) return l.program();
   return (fs::path(ctx.bin_dir) / ("softloop-" + name)).string();
@@ -46,10 +51,12 @@ std::string program(const Launch& l, const PhaseContext& ctx, const std::string&
 
 // Options every DDS service takes (dds::add_service_options, app::add_log_level_option). Lockstep or real time
 // is the physics' choice (--real-time-factor); the others follow its Clock.
-void common(std::vector<std::string>& a, const Scenario& s, const Launch& l, const PhaseContext& ctx) {
+void common(std::vector<std::string>& a, const Scenario& s, const Launch& l, const PhaseContext& ctx,
+            const std::string& identity) {
   const Time t = effective_time(s);
   a.insert(a.end(), {"--domain", std::to_string(ctx.domain), "--log-level", l.log_level(), "--timeout",
                      num(t.step_timeout_s())});
+  security(a, ctx, identity);
 }
 
 void finish(std::vector<std::string>& a, const Launch& l) { a.insert(a.end(), l.extra_args().begin(), l.extra_args().end()); }
@@ -57,10 +64,10 @@ void finish(std::vector<std::string>& a, const Launch& l) { a.insert(a.end(), l.
 }  // namespace
 
 ProcessSpec floor_command(const PhaseContext& ctx) {
-  return {"ping",
-          {(fs::path(ctx.bin_dir) / "softloop-ping").string(), "--domain", std::to_string(ctx.domain), "--count", "500",
-           "--report", PhaseFiles::report(ctx.phase_dir, "ping")},
-          PhaseFiles::log(ctx.phase_dir, "ping")};
+  std::vector<std::string> a{(fs::path(ctx.bin_dir) / "softloop-ping").string(), "--domain", std::to_string(ctx.domain),
+                             "--count", "500", "--report", PhaseFiles::report(ctx.phase_dir, "ping")};
+  security(a, ctx, "ping");
+  return {"ping", a, PhaseFiles::log(ctx.phase_dir, "ping")};
 }
 
 std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, const PhaseContext& ctx) {
@@ -76,7 +83,7 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
   {  // physics: the clock master; waits for every other process of the phase
     const Physics& o = p.physics();
     std::vector<std::string> a{program(o.launch(), ctx, "physics")};
-    common(a, s, o.launch(), ctx);
+    common(a, s, o.launch(), ctx, "physics");
     std::string participants;
     for (std::size_t i = 1; i < names.size(); ++i) participants += (i > 1 ? "," : "") + names[i];
     a.insert(a.end(), {"--model", o.has_model_file() ? o.model_file() : s.robot_model(), "--dynamics", o.dynamics(), "--state-rate", num(o.rate_hz()),
@@ -90,7 +97,7 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
   {
     const Sensing& o = p.sensing();
     std::vector<std::string> a{program(o.launch(), ctx, "sensing")};
-    common(a, s, o.launch(), ctx);
+    common(a, s, o.launch(), ctx, "sensing");
     a.insert(a.end(), {"--rate", num(o.rate_hz()), "--latency", num(o.latency_s()), "--jitter", num(o.jitter_s()),
                        "--noise-sigma", num(o.noise_sigma_m()), "--drop", num(o.drop_probability()), "--seed",
                        std::to_string(process_seed(s.seed(), "sensing")), "--report",
@@ -101,7 +108,7 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
   if (phase.kind() == TRAIN) {
     const Trainer& o = p.trainer();
     std::vector<std::string> a{program(o.launch(), ctx, "trainer")};
-    common(a, s, o.launch(), ctx);
+    common(a, s, o.launch(), ctx, "trainer");
     a.insert(a.end(), {"--robot-model", s.robot_model(), "--rate", num(o.rate_hz()), "--latency", num(o.latency_s()),
                        "--duration", num(o.babble_duration_s()), "--epochs", std::to_string(o.epochs()),
                        "--hidden-forward", std::to_string(o.hidden_forward()), "--hidden-inverse",
@@ -114,7 +121,7 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
   } else {
     const Planner& o = p.planner();
     std::vector<std::string> a{program(o.launch(), ctx, "planner")};
-    common(a, s, o.launch(), ctx);
+    common(a, s, o.launch(), ctx, "planner");
     a.insert(a.end(), {"--workspace", o.has_workspace_file() ? o.workspace_file() : ctx.dataset_file, "--rate",
                        num(o.rate_hz()), "--latency", num(o.latency_s()), "--paths", std::to_string(o.paths()),
                        "--segment", num(o.segment_s()), "--dwell", num(o.dwell_s()), "--max-step", num(o.max_step_m()),
@@ -127,7 +134,7 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
 
     const Controller& c = p.controller();
     std::vector<std::string> b{program(c.launch(), ctx, "controller")};
-    common(b, s, c.launch(), ctx);
+    common(b, s, c.launch(), ctx, "controller");
     const control::LawOptions law = law_options(c);
     b.insert(b.end(), {"--robot-model", s.robot_model(), "--law", c.law(), "--model",
                        c.has_model_file() ? c.model_file()
@@ -153,8 +160,11 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
     spec("controller", b);
   }
   if (records(s)) {  // every topic of the phase; stopped with SIGTERM when the phase ends (it commits and exits 0)
-    spec("recorder", {(fs::path(ctx.bin_dir) / "softloop-record").string(), "--domain", std::to_string(ctx.domain),
-                      "--log-level", "warn", "--out", PhaseFiles::recording(ctx.phase_dir)});
+    std::vector<std::string> a{(fs::path(ctx.bin_dir) / "softloop-record").string(), "--domain",
+                               std::to_string(ctx.domain), "--log-level", "warn", "--out",
+                               PhaseFiles::recording(ctx.phase_dir)};
+    security(a, ctx, "record");
+    spec("recorder", a);
   }
   return out;
 }

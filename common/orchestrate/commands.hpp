@@ -17,6 +17,8 @@ struct PhaseContext {
   unsigned domain = 0;       // DDS domain id
   std::string models_dir;    // TRACK: the last TRAIN phase's models (dataset.pb, forward1/2.pb, inverse/2.pb)
   std::string dataset_file;  // TRACK: babbling dataset for the planner's workspace
+  std::string security_dir;  // DDS Security folder of deploy/security/make-security.sh (each process takes
+                             // security_dir/<process>); empty: unsecured
 };
 
 struct ProcessSpec {

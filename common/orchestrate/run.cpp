@@ -324,7 +324,8 @@ std::string print_commands(const Scenario& s, const RunOptions& o) {
   const unsigned domain = run_domain(s);
   for (const Phase& phase : s.phases()) {
     if (skipped(s, phase)) continue;
-    PhaseContext ctx{o.bin_dir, (fs::path(results) / phase.name()).string(), domain, models_dir, dataset_file};
+    PhaseContext ctx{o.bin_dir, (fs::path(results) / phase.name()).string(), domain, models_dir, dataset_file,
+                     o.security_dir};
     for (const auto& spec : phase_commands(s, phase, ctx)) {
       out += phase.name() + " " + spec.name + " " + command_line(spec.argv) + "\n";
     }
@@ -359,7 +360,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
     const std::string dir = (fs::path(results) / phase.name()).string();
     fs::remove_all(dir);
     fs::create_directories(dir);
-    PhaseContext ctx{o.bin_dir, dir, domain, models_dir, dataset_file};
+    PhaseContext ctx{o.bin_dir, dir, domain, models_dir, dataset_file, o.security_dir};
     {
       std::ostringstream line;
       line << "[" << i + 1 << "/" << s.phases_size() << "] " << phase.name() << ": " << to_string(phase.kind()) << ", "

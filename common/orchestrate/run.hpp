@@ -26,6 +26,7 @@ struct RunOptions {
   bool progress_in_place = false;            // rewrite the status line in place (progress is a terminal)
   double progress_period_s = 1.0;            // [s] wall time between progress lines
   double poll_period_s = 0.02;               // [s] supervision period
+  std::string security_dir;                  // DDS Security folder (deploy/security/make-security.sh); "" = open
 };
 
 struct RunResult {

@@ -45,7 +45,7 @@ introspect::RecordSummary record(const RecorderOptions& o, const std::function<b
 
   std::mutex queue_mutex;
   std::vector<introspect::Received> queue, batch;
-  introspect::Observer observer(o.domain_id, "softloop-record");
+  introspect::Observer observer(o.domain_id, "softloop-record", o.security_dir);
   std::map<std::string, Topic> topics;
   std::set<std::string> refused;
   GapDetector gaps;

@@ -24,6 +24,7 @@ struct RecorderOptions {
   std::chrono::milliseconds commit_period{100};  // longest time a received sample waits for its transaction
   std::size_t commit_max = 20000;                // most samples in one transaction
   std::string command;                           // stored in metadata
+  std::string security_dir;                      // DDS Security identity folder; empty: unsecured
 };
 
 // `log`: one line per subscribed topic and per gap (nullptr: quiet). Throws std::runtime_error on a store or

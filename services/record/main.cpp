@@ -66,6 +66,8 @@ int main(int argc, char** argv) {
   cli.add_option("--domain", o.domain_id, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   auto* out = cli.add_option("--out", o.out, "recording file (.db, must not exist)");
   cli.add_option("--topics", o.topics, "topics to record (default: all), e.g. softloop/RobotState,PoseMeasurement")->delimiter(',');
+  cli.add_option("--security", o.security_dir, "DDS Security identity folder (deploy/security/make-security.sh), e.g. SEC/record")
+      ->check(CLI::ExistingDirectory);
   cli.add_option("--duration", o.duration_s, "[s] record this long (default: until SIGINT/SIGTERM)")->check(CLI::NonNegativeNumber);
   auto* info_cmd = cli.add_subcommand("info", "topics, types, message counts and gaps of a recording");
   info_cmd->add_option("file", info_file, "recording")->required()->check(CLI::ExistingFile);

@@ -13,6 +13,7 @@
 #include "app/shutdown.hpp"
 #include "orchestrate/run.hpp"
 #include "orchestrate/scenario.hpp"
+#include "security/security.hpp"
 
 namespace fs = std::filesystem;
 using namespace softloop;
@@ -34,6 +35,11 @@ int main(int argc, char** argv) {
   std::string models_dir;
   cli.add_option("--models", models_dir,
                  "already-trained models (a TRAIN phase's RESULTS/PHASE/models folder): TRAIN phases are skipped");
+  std::string security_dir;
+  cli.add_option("--security", security_dir,
+                 "run secured with DDS Security: the folder of deploy/security/make-security.sh (each process uses "
+                 "DIR/<process>)")
+      ->check(CLI::ExistingDirectory);
   cli.add_flag("--print-commands", print, "print 'PHASE PROCESS COMMAND' for every process and exit");
   cli.add_option("--plot-script", plot_script, "plot script run with /usr/bin/python3 RESULTS_DIR")->capture_default_str();
   cli.add_flag("--no-plots", no_plots, "do not make the PNG plots");
@@ -58,11 +64,22 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (domain >= 0) s.set_domain(static_cast<unsigned>(domain));
+  if (!security_dir.empty()) {
+    try {  // every identity a run may start, checked before anything runs
+      for (const char* identity : {"physics", "sensing", "trainer", "planner", "controller", "ping", "record"}) {
+        security::check_identity((fs::path(security_dir) / identity).string());
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "softloop-run: " << e.what() << "\n";
+      return 2;
+    }
+  }
 
   orchestrate::RunOptions o;
   o.bin_dir = bin_dir.empty() ? fs::read_symlink("/proc/self/exe").parent_path().string() : bin_dir;
   o.results_dir = results_dir;
   o.plot_script = no_plots ? "" : plot_script;
+  o.security_dir = security_dir.empty() ? "" : fs::absolute(security_dir).lexically_normal().string();
   if (print) {
     std::cout << orchestrate::print_commands(s, o);
     return 0;

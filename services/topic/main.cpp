@@ -38,6 +38,7 @@ namespace {
 struct Options {
   int domain = 0;
   std::string robot_id;
+  std::string security_dir;  // DDS Security identity folder; empty: unsecured
   double duration_s = 0.0;  // 0: verb default (list/info: 2 s of discovery; others: until --count or SIGINT)
   long count = 0;
   std::string topic;
@@ -319,6 +320,8 @@ int main(int argc, char** argv) {
   auto common = [&](CLI::App* c, bool needs_topic) {
     c->add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
     c->add_option("--robot-id", o.robot_id, "only samples whose robot_id is this");
+    c->add_option("--security", o.security_dir, "DDS Security identity folder (deploy/security/make-security.sh), e.g. SEC/topic")
+        ->check(CLI::ExistingDirectory);
     c->add_option("--duration", o.duration_s, "[s] listen this long (list/info: discovery time, default 2 s)")
         ->check(CLI::NonNegativeNumber);
     c->add_option("--count", o.count, "stop after this many samples")->check(CLI::NonNegativeNumber);
@@ -353,7 +356,7 @@ int main(int argc, char** argv) {
     // The nested types of softloop's own messages (enums, RosterEntry): a writer announces only the TypeObject of
     // its topic's type, and Fast DDS 2.9 resolves the members' types from this process's registry.
     registersoftloopTypes();
-    Observer obs(o.domain, "softloop-topic");
+    Observer obs(o.domain, "softloop-topic", o.security_dir);
     TopicSummary s;
     s.set_verb(verb);
     int rc = 0;

@@ -1,0 +1,1 @@
+softloop_add_library(security SOURCES security.cpp DEPS fastrtps)
