@@ -32,6 +32,7 @@ pid_t start_echo(const dds::DomainOptions& d, int count) {
     std::vector<std::string> args{"/proc/self/exe", "--echo", "--domain", std::to_string(d.domain_id), "--count",
                                   std::to_string(count)};
     if (!d.profiles_file.empty()) args.insert(args.end(), {"--dds-profiles", d.profiles_file});
+    if (!d.security_dir.empty()) args.insert(args.end(), {"--security", d.security_dir});
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

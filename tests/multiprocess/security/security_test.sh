@@ -106,6 +106,21 @@ cmp -s "$dir/open.poses.csv" "$dir/secured.poses.csv" || fail "secured and open 
 [ "$(wc -l <"$dir/secured.poses.csv")" -gt 150 ] || fail "the secured run recorded too few poses"
 echo "security: lockstep 2 s, secured = open byte for byte ($(wc -l <"$dir/secured.states.csv") states); wall open ${wall_open} ms, secured ${wall_secured} ms"
 
+# 5. softloop-run --security: every process gets its identity; a folder without them is refused before anything runs
+"$bin/softloop-run" --scenario "$src/deploy/scenarios/short.pbtxt" --print-commands --security "$sec" >"$dir/commands.txt" 2>&1 ||
+  fail "softloop-run --print-commands --security exited $?"
+while read -r phase process command; do
+  want=$process; [ "$process" = recorder ] && want=record
+  [[ $command == *"--security $sec/$want"* ]] || fail "$phase $process runs without --security $sec/$want"
+done <"$dir/commands.txt"
+mkdir "$dir/no-identities"
+"$bin/softloop-run" --scenario "$src/deploy/scenarios/short.pbtxt" --results-dir "$dir/never" --security "$dir/no-identities" \
+  >"$dir/run-refused.log" 2>&1
+rc=$?
+[ $rc -eq 2 ] && grep -q "no-identities/physics: not a folder" "$dir/run-refused.log" && [ ! -e "$dir/never" ] ||
+  fail "softloop-run with a folder without identities: exit $rc, $(cat "$dir/run-refused.log")"
+echo "security: softloop-run passes each process its identity and refuses a folder without them"
+
 for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && fail "process $p left running"; done
 [ "$(ls /dev/shm | sort)" = "$shm_before" ] || fail "/dev/shm changed: $(comm -13 <(echo "$shm_before") <(ls /dev/shm | sort))"
 echo "security: ok"
