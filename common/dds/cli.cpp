@@ -10,15 +10,19 @@ void add_service_options(CLI::App& cli, ServiceOptions& o) {
                  "Fast DDS XML profiles file (also read: FASTRTPS_DEFAULT_PROFILES_FILE), e.g. "
                  "deploy/dds/softloop-profiles.xml")
       ->check(CLI::ExistingFile);
-  cli.add_option("--robot-id", o.robot_id, "robot this process serves (1 to 31 characters)")
+  cli.add_option("--robot-id", o.robot_id,
+                 "robot this process serves (1 to 31 characters, no quote); it receives only this robot's samples")
       ->check([](const std::string& s) {
-        return s.empty() || s.size() > 31 ? std::string("must have 1 to 31 characters") : std::string();
+        if (s.empty() || s.size() > 31) return std::string("must have 1 to 31 characters");
+        return s.find('\'') == std::string::npos ? std::string() : std::string("must not contain a quote");
       })
       ->capture_default_str();
   cli.add_option("--security", o.domain.security_dir,
                  "DDS Security identity folder made by deploy/security/make-security.sh (e.g. SEC/physics); "
                  "default: unsecured")
       ->check(CLI::ExistingDirectory);
+  // the DDS content filter follows --robot-id (dds_transport.hpp, DomainOptions::robot_filter)
+  cli.parse_complete_callback([&o] { o.domain.robot_filter = o.robot_id; });
   cli.add_option("--timeout", o.timeout_s, "[s] wall time without progress before a lockstep run fails")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -16,6 +16,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <spdlog/spdlog.h>
@@ -102,9 +103,13 @@ std::vector<std::string> loaded_files;
 
 class DdsTransport final : public cosim::Transport {
  public:
-  explicit DdsTransport(const DomainOptions& options) : domain_id_(options.domain_id) {
+  explicit DdsTransport(const DomainOptions& options)
+      : domain_id_(options.domain_id), robot_filter_(options.robot_filter) {
     if (options.domain_id < 0 || options.domain_id > 232) {
       throw std::runtime_error("--domain = " + std::to_string(options.domain_id) + ": must be in 0..232");
+    }
+    if (robot_filter_.find('\'') != std::string::npos) {
+      throw std::runtime_error("robot id \"" + robot_filter_ + "\": must not contain a quote");
     }
     load_profiles(options.profiles_file);
     // TypeObjects of every softloop type, once per process: announced with the endpoints (generic tools can
@@ -158,7 +163,7 @@ class DdsTransport final : public cosim::Transport {
       q = default_reader_qos(topic);
     }
     listeners_[i] = std::make_unique<Listener>(topic, std::move(handler), bad_);
-    readers_[i] = subscriber_->create_datareader(topic_for(topic), q, listeners_[i].get());
+    readers_[i] = subscriber_->create_datareader(reader_topic(topic), q, listeners_[i].get());
     if (!readers_[i]) throw std::runtime_error("cannot create a DataReader for " + name_of(topic) + refusal_);
   }
 
@@ -219,7 +224,22 @@ class DdsTransport final : public cosim::Transport {
     return topics_[i];
   }
 
+  // The topic a reader of `t` reads: the topic itself, or its content-filtered view on this robot.
+  fdds::TopicDescription* reader_topic(cosim::Topic t) {
+    fdds::Topic* topic = topic_for(t);
+    if (robot_filter_.empty()) return topic;
+    // SQL filter on the key: the robot id is 1 to 31 characters without a quote (dds/cli.cpp checks it)
+    auto* filtered = participant_->create_contentfilteredtopic(name_of(t) + "/" + robot_filter_, topic,
+                                                               "robot_id = %0", {"'" + robot_filter_ + "'"});
+    if (!filtered) {
+      throw std::runtime_error("cannot create the content-filtered topic of " + name_of(t) + " for robot " +
+                               robot_filter_);
+    }
+    return filtered;
+  }
+
   int domain_id_;
+  std::string robot_filter_;
   std::string refusal_;  // appended to an endpoint creation error when DDS Security is on
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;

@@ -4,6 +4,7 @@
 //
 // QoS: built in code (qos.hpp) and overridden by XML profiles of the same names when loaded:
 // FASTRTPS_DEFAULT_PROFILES_FILE (read by load_profiles()) or `profiles_file` (deploy/dds/softloop-profiles.xml).
+// Robots: with DomainOptions::robot_filter, readers see only that robot's samples (DDS content filter on the key).
 // Profiles: participant "softloop.participant"; data_writer "softloop.<Topic>.writer"; data_reader
 // "softloop.<Topic>.reader" (e.g. "softloop.RobotState.writer").
 // Received samples that cannot be converted are counted (bad_samples()) and dropped; nothing throws out of a
@@ -21,6 +22,9 @@ struct DomainOptions {
   std::string profiles_file;    // optional XML profiles file, loaded in addition to FASTRTPS_DEFAULT_PROFILES_FILE
   std::string participant_name = "softloop";  // shown by DDS tools
   std::string security_dir;     // DDS Security identity folder (security/security.hpp); empty: unsecured
+  // Only this robot's samples are delivered: every reader reads a ContentFilteredTopic "robot_id = 'ID'", so that
+  // DDS itself (the writer, where it can) drops the other robots' samples. Empty: every robot's samples.
+  std::string robot_filter;
 };
 
 // Throws std::runtime_error naming the domain, file or topic when Fast DDS refuses (bad domain id, unreadable

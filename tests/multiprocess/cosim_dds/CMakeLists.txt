@@ -1,2 +1,3 @@
 # Real Fast DDS in one process: conversions, XML profiles, a lockstep run over DDS against the in-memory bus.
 softloop_add_test(cosim_dds_test SOURCES cosim_dds_test.cpp DEPS softloop::dds LABELS multiprocess)
+softloop_add_test(dds_robot_filter_test SOURCES robot_filter_test.cpp DEPS softloop::dds LABELS multiprocess)

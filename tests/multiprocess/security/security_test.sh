@@ -32,16 +32,16 @@ try: print(int(json.loads(sys.stdin.read()).get(sys.argv[1], 0)))
 except ValueError: print(0)" "$2"
 }
 
-# A secured physics paced to real time for 5 s, with nobody to wait for; $1 = a name for its files.
+# A secured physics paced to real time for $2 s, with nobody to wait for; $1 = a name for its files.
 start_physics() {
-  "$bin/softloop-physics" --model "$model" --domain "$domain" --security "$sec/physics" --real-time 1 --duration 5 \
+  "$bin/softloop-physics" --model "$model" --domain "$domain" --security "$sec/physics" --real-time 1 --duration "$2" \
     --report "$dir/$1.physics.json" >"$dir/$1.physics.log" 2>&1 &
   pids+=($!)
   physics_pid=$!
 }
 
 # 1. unauthenticated
-start_physics open-intruder
+start_physics open-intruder 5
 "$bin/security_intruder" --domain "$domain" --duration 3 >"$dir/intruder.log" 2>&1 &
 pids+=($!); intruder=$!
 "$bin/softloop-topic" echo softloop/RobotState --domain "$domain" --count 1 --duration 3 >"$dir/topic-open.log" 2>&1
@@ -65,10 +65,11 @@ grep -q "cannot create a DataWriter for softloop/TendonCommand (refused by the D
 echo "security: the observer identity's TendonCommand writer is refused"
 
 # 3. the controller's identity: commands reach the physics, the observer reads states
-start_physics controller
-"$bin/security_intruder" --domain "$domain" --security "$sec/controller" --duration 3 >"$dir/controller.log" 2>&1 &
+start_physics controller 10
+"$bin/security_intruder" --domain "$domain" --security "$sec/controller" --wait-for-state 6 --duration 2 \
+  >"$dir/controller.log" 2>&1 &
 pids+=($!); intruder=$!
-"$bin/softloop-topic" echo softloop/RobotState --domain "$domain" --security "$sec/topic" --count 1 --duration 4 \
+"$bin/softloop-topic" echo softloop/RobotState --domain "$domain" --security "$sec/topic" --count 1 --duration 8 \
   >"$dir/topic-secured.log" 2>&1 || fail "softloop-topic with the observer identity failed (exit $?)"
 [ "$(last_json "$dir/topic-secured.log" samples)" = 1 ] || fail "softloop-topic with the observer identity read no RobotState"
 wait "$intruder" || fail "the controller-identity publisher exited $?"
@@ -84,13 +85,13 @@ lockstep() {  # $1 = run name, $2 = "" or the security folder
   local s_physics=() s_sensing=() s_cmd=()
   if [ -n "$2" ]; then s_physics=(--security "$2/physics"); s_sensing=(--security "$2/sensing"); s_cmd=(--security "$2/cmd"); fi
   local t0=$(date +%s%N)
-  "$bin/softloop-physics" --model "$model" --domain "$domain" "${s_physics[@]}" --participants sensing,cmd \
+  "$bin/softloop-physics" --model "$model" --domain "$domain" "${s_physics[@]}" --participants sensing,cmd --timeout 30 \
     --duration 2 --out "$dir/$1.states.csv" >"$dir/$1.physics.log" 2>&1 &
   local p1=$!
-  "$bin/softloop-sensing" --domain "$domain" "${s_sensing[@]}" --rate 100 --noise-sigma 0.001 --seed 3 \
+  "$bin/softloop-sensing" --domain "$domain" "${s_sensing[@]}" --timeout 30 --rate 100 --noise-sigma 0.001 --seed 3 \
     >"$dir/$1.sensing.log" 2>&1 &
   local p2=$!
-  "$bin/softloop-cmd" --domain "$domain" "${s_cmd[@]}" --inputs "$dir/inputs.csv" --record "$dir/$1.poses.csv" \
+  "$bin/softloop-cmd" --domain "$domain" "${s_cmd[@]}" --timeout 30 --inputs "$dir/inputs.csv" --record "$dir/$1.poses.csv" \
     >"$dir/$1.cmd.log" 2>&1 &
   local p3=$!
   pids+=($p1 $p2 $p3)
