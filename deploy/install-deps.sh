@@ -17,6 +17,7 @@ packages=(
   python3 python3-matplotlib                                # run plots
   docker-compose                                            # validates deploy/compose.yaml (no engine needed)
   procps                                                    # pgrep/pkill used by tests
+  iproute2                                                  # ip netns: the two-host test
   parallel                                                  # GNU parallel: runs softloop-experiment plan job lists
 )
 
