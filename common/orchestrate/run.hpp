@@ -30,6 +30,7 @@ struct RunOptions {
   std::function<bool(unsigned)> domain_in_use;
   // "PID PHASE NAME" of every process started, one line each, appended as it starts; "" = not written.
   std::string pid_file;
+  std::string security_dir;                  // DDS Security folder (deploy/security/make-security.sh); "" = open
 };
 
 struct RunResult {
