@@ -14,7 +14,12 @@ import sys
 
 def registered(build_dir):
     out = subprocess.run(["ctest", "--show-only=json-v1"], cwd=build_dir, check=True, capture_output=True, text=True)
-    return sorted(t["name"] for t in json.loads(out.stdout)["tests"])
+    # a parameterized test's name ends in "  # GetParam() = ...", which can hold run-time addresses: dropped
+    return sorted(name(t["name"]) for t in json.loads(out.stdout)["tests"])
+
+
+def name(test):
+    return test.split("  # GetParam()")[0]
 
 
 def main():
@@ -29,7 +34,7 @@ def main():
         print(f"{path}: {len(now)} tests")
         return 0
     with open(path) as f:
-        listed = [line.strip() for line in f if line.strip() and not line.startswith("#")]
+        listed = [name(line.strip()) for line in f if line.strip() and not line.startswith("#")]
     missing = sorted(set(listed) - set(now))
     new = sorted(set(now) - set(listed))
     for n in new:

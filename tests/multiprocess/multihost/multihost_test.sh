@@ -26,7 +26,8 @@ cleanup() {
 }
 trap cleanup EXIT
 fail() { echo "multihost: FAIL: $*" >&2; for f in "$dir"/*.log; do echo "== $f" >&2; tail -n 8 "$f" >&2; done; exit 1; }
-shm_before=$(ls /dev/shm | sort)
+. "$(cd "$(dirname "$0")" && pwd)/../cleanup.sh"
+shm_snapshot "$dir/shm-before"
 
 ip netns add "$a" && ip netns add "$b" || fail "cannot make the namespaces"
 ip link add "veth$a" type veth peer name "veth$b" || fail "cannot make the veth pair"
@@ -69,7 +70,8 @@ if [ "${MULTIHOST_SERVER:-0}" = 1 ]; then
 fi
 # the reference on this host, on a private domain (domain 0 here could meet a user's running system)
 run_local() {
-  local d=$((1 + $$ % 232))
+  local d
+  d=$("$bin/softloop-run" --reserve-domain-for $$) || fail "no free domain"
   "$bin/softloop-physics" --model "$model" --domain $d --participants sensing,cmd --duration 1.5 --timeout 30 \
     --out "$dir/local.states.csv" >"$dir/local.physics.log" 2>&1 &
   local p1=$!
@@ -89,5 +91,7 @@ for f in states poses; do
 done
 ip netns del "$a" && ip netns del "$b" || fail "cannot remove the namespaces"
 ip netns list | grep -q "sl[AB]$tag\b" && fail "namespaces left behind"
-[ "$(ls /dev/shm | sort)" = "$shm_before" ] || fail "/dev/shm changed"
+printf '%s multihost-test\n' "${pids[@]}" >"$dir/pids"
+left=$(cleanup_problems "$dir/pids" "$dir/shm-before")
+[ -z "$left" ] || fail "$left"
 echo "multihost: physics + sensing on $net.1, cmd on $net.2: $(wc -l <"$dir/local.poses.csv") poses and the states identical to one host"

@@ -10,9 +10,11 @@ dir=$(mktemp -d /tmp/softloop-robots-XXXXXX)
 pids=()
 trap 'for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done; rm -rf "$dir"' EXIT
 fail() { echo "robots: FAIL: $*" >&2; for f in "$dir"/*.log; do echo "== $f" >&2; tail -n 8 "$f" >&2; done; exit 1; }
-shared=$((1 + $$ % 232)) alone=$((1 + ($$ + 116) % 232))
+read -r shared alone < <("$bin/softloop-run" --reserve-domain-for $$ --reserve-count 2) || fail "no free domains"
 model=$src/deploy/configs/octopus-1section.pbtxt
-shm_before=$(ls /dev/shm | sort)
+. "$(cd "$(dirname "$0")" && pwd)/../cleanup.sh"
+shm_snapshot "$dir/shm-before"
+started=()
 printf 't,T0,T1,T2\n0,0,0,0\n0.2,1.5,0,0\n0.8,0,0,0\n' >"$dir/arm0.csv"
 printf 't,T0,T1,T2\n0,0,0,0\n0.3,0,2,0\n0.9,0,0.5,0\n' >"$dir/arm1.csv"
 printf 't,T0,T1,T2\n0,0,0,0\n0.1,0,0,3\n0.5,1,1,1\n' >"$dir/arm2.csv"
@@ -29,7 +31,7 @@ start_robot() {  # $1 = robot, $2 = domain, $3 = run name
     >"$dir/$n.$r.cmd.log" 2>&1 &
   pids+=($!)
 }
-wait_all() { for p in "${pids[@]}"; do wait "$p" || fail "process $p exited $?"; done; pids=(); }
+wait_all() { for p in "${pids[@]}"; do wait "$p" || fail "process $p exited $?"; done; started+=("${pids[@]}"); pids=(); }
 
 for r in arm0 arm1 arm2; do start_robot $r $shared together; done
 wait_all
@@ -42,5 +44,7 @@ for r in arm0 arm1 arm2; do
 done
 # the robots did differ: otherwise equality would not show anything
 cmp -s "$dir/alone.arm0.states.csv" "$dir/alone.arm1.states.csv" && fail "arm0 and arm1 ran the same schedule"
-[ "$(ls /dev/shm | sort)" = "$shm_before" ] || fail "/dev/shm changed"
+printf '%s robots-test\n' "${started[@]}" >"$dir/pids"
+left=$(cleanup_problems "$dir/pids" "$dir/shm-before")
+[ -z "$left" ] || fail "$left"
 echo "robots: 3 robots on domain $shared: each robot's $(wc -l <"$dir/alone.arm0.states.csv") states and poses identical to its run alone"

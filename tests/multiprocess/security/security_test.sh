@@ -18,9 +18,10 @@ cleanup() {
 }
 trap cleanup EXIT
 fail() { echo "security: FAIL: $*" >&2; for f in "$dir"/*.log; do echo "== $f" >&2; tail -n 15 "$f" >&2; done; exit 1; }
-domain=$((1 + $$ % 232))
+domain=$("$bin/softloop-run" --reserve-domain-for $$) || fail "no free domain"  # reserved while we run
 model=$src/deploy/configs/octopus-1section.pbtxt
-shm_before=$(ls /dev/shm | sort)
+. "$(cd "$(dirname "$0")" && pwd)/../cleanup.sh"
+shm_snapshot "$dir/shm-before"
 "$src/deploy/security/make-security.sh" "$dir/sec" >"$dir/make.log" 2>&1 || fail "make-security.sh"
 sec=$dir/sec
 report() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['counters'][sys.argv[2]])" "$@"; }
@@ -122,6 +123,7 @@ rc=$?
   fail "softloop-run with a folder without identities: exit $rc, $(cat "$dir/run-refused.log")"
 echo "security: softloop-run passes each process its identity and refuses a folder without them"
 
-for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && fail "process $p left running"; done
-[ "$(ls /dev/shm | sort)" = "$shm_before" ] || fail "/dev/shm changed: $(comm -13 <(echo "$shm_before") <(ls /dev/shm | sort))"
+printf '%s security-test\n' "${pids[@]}" >"$dir/pids"
+left=$(cleanup_problems "$dir/pids" "$dir/shm-before")
+[ -z "$left" ] || fail "$left"
 echo "security: ok"
