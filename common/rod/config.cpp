@@ -1,6 +1,8 @@
 #include "rod/config.hpp"
 
 #include "app/number.hpp"
+#include "app/printable.hpp"
+#include "rod/strain_domain.hpp"
 
 #include <proto/rod_model.pb.h>
 
@@ -51,7 +53,8 @@ class Checker {
 class Collector : public google::protobuf::io::ErrorCollector {
  public:
   void AddError(int line, int column, const std::string& message) override {
-    if (first.empty()) first = "line " + std::to_string(line + 1) + ", column " + std::to_string(column + 1) + ": " + message;
+    if (first.empty())
+      first = "line " + std::to_string(line + 1) + ", column " + std::to_string(column + 1) + ": " + app::printable(message, 200);
   }
   void AddWarning(int, int, const std::string&) override {}
   std::string first;
@@ -148,6 +151,9 @@ std::shared_ptr<const RodModel> build_model(const config::RodModel& c, const std
     tendon.tension_max = t.tension_max();
     d.tendons.push_back(tendon);
   }
+
+  // the tension range inside the model's domain (rod/strain_domain.hpp: the static arc at the worst corner)
+  if (const auto v = check_tension_range(d.sections, d.tendons)) check.fail(v->field, v->value, v->why);
 
   if (c.has_gravity()) d.gravity = check.vector("gravity", c.gravity());
   if (c.has_water()) {

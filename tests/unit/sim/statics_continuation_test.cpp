@@ -101,9 +101,10 @@ TEST(Continuation, StartsFromAGuessWhenItConverges) {
 }
 
 TEST(Continuation, AFailureNamesTheLoadReached) {
-  // 1e6 N on a 98 mm silicone section: the axial strain would pass -1 (the arm turned inside out) long before
+  // 1e6 N on a 98 mm silicone section: the axial strain would pass -1 (the arm turned inside out) long before.
+  // (solve_statics takes any tension; a model file with this tension_max is refused on load: rod/strain_domain.hpp.)
   const std::string text = test::one_section(
-      0.098, 0.0138, 1, "", "tendons { offset: 0.009 angle_deg: 0 tension_min: 0 tension_max: 1e6 }\n");
+      0.098, 0.0138, 1, "", "tendons { offset: 0.009 angle_deg: 0 tension_min: 0 tension_max: 10 }\n");
   const auto m = rod::parse_model(text, "absurd");
   Eigen::VectorXd T(1);
   T << 1e6;

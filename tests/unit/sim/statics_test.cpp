@@ -3,6 +3,7 @@
 #include "sim/statics.hpp"
 
 #include "rod/kinematics.hpp"
+#include "rod/strain_domain.hpp"
 #include "../rod/test_models.hpp"
 
 #include <gtest/gtest.h>
@@ -37,6 +38,26 @@ TEST_P(ConstantCurvature, TendonGivesTheExactArc) {
 }
 
 INSTANTIATE_TEST_SUITE_P(TendonForms, ConstantCurvature, ::testing::Values("EXACT", "LINEARIZED"));
+
+// The tension range check on load (rod/strain_domain.hpp) bounds the tension by the static arc: at the bound,
+// the equilibrium the statics solver finds on the full model has its tendon path at exactly kMinStretch.
+TEST_P(ConstantCurvature, TheLoadCheckBoundIsWhereTheEquilibriumLeavesTheDomain) {
+  const double E = 110e3, R = 0.0138, J = M_PI * std::pow(R, 4) / 4, A = M_PI * R * R, d = 0.009;
+  const double bound = (1.0 - rod::kMinStretch) / (1.0 / (E * A) + d * d / (E * J));
+  const auto m = rod::parse_model(test::one_section(0.098, 0.0138, 1, "",
+                                                    "tendons { offset: 0.009 angle_deg: 0 tension_min: 0 tension_max: 12 }\n"
+                                                    "tendon_model: " + std::string(GetParam()) + "\n"),
+                                  "arc");
+  Eigen::VectorXd T(1);
+  for (const double f : {0.5, 1.0, 1.5}) {
+    T << f * bound;
+    const StaticsResult r = solve_statics(*m, T);
+    ASSERT_TRUE(r.ok) << r.message;
+    const rod::Stretch s = rod::min_stretch(*m, r.q);
+    EXPECT_EQ(s.tendon, 0);
+    EXPECT_NEAR(s.lambda, 1.0 - f * (1.0 - rod::kMinStretch), 1e-9) << "T = " << f << " x bound";
+  }
+}
 
 TEST(TipLoad, CantileverDeflectionOfNPieces) {
   // Bending only (Kirchhoff: angular strains), small tip force F along +y:
