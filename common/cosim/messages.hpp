@@ -47,6 +47,7 @@ struct RobotState {
   std::vector<double> tension;        // [N] (n_tendons) applied over the step ending here
   SolverStatus solver_status = SolverStatus::ok;
   std::string solver_message;
+  bool outside_model_domain = false;  // the strain left the model's domain (rod/strain_domain.hpp)
 };
 
 struct PoseMeasurement {

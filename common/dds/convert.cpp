@@ -39,6 +39,7 @@ msg::RobotState to_idl(const cosim::RobotState& m) {
   o.tension(bounded(m.tension, cosim::kMaxTendons, "RobotState", "tension"));
   o.solver_status(static_cast<msg::SolverStatus>(m.solver_status));
   o.solver_message(m.solver_message.substr(0, 127));
+  o.outside_model_domain(m.outside_model_domain);
   return o;
 }
 
@@ -149,6 +150,7 @@ cosim::RobotState from_idl(const msg::RobotState& m) {
   o.solver_status = m.solver_status() <= msg::SOLVER_NON_FINITE ? static_cast<cosim::SolverStatus>(m.solver_status())
                                                                 : cosim::SolverStatus::solver_failure;
   o.solver_message = m.solver_message();
+  o.outside_model_domain = m.outside_model_domain();
   return o;
 }
 

@@ -12,6 +12,7 @@
 #include "app/atomic_file.hpp"
 #include "app/logging.hpp"
 #include "app/report.hpp"
+#include "app/same_file.hpp"
 #include "app/shutdown.hpp"
 #include "cosim/clock_master.hpp"
 #include "dds/cli.hpp"
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
   try {
     app::init_logging("physics", log_level);
     app::install_stop_handlers();
+    app::refuse_output_over_input({"--out", out_path}, {{"--model", model_path}, {"--initial", initial}});
     const auto model = rod::load_model(model_path);
     if (rel_tol) solver.rel_tol = *rel_tol;
     if (abs_tol) solver.abs_tol = *abs_tol;
@@ -119,6 +121,9 @@ int main(int argc, char** argv) {
                  c.steps, c.states, c.commands_received, c.commands_rejected, c.commands_clamped, c.solver_failures,
                  c.deadline_misses, wall, c.loop_seconds, c.plant_seconds, c.wait_seconds);
     if (file && r.outcome != cosim::RunOutcome::failed) file->commit();
+    if (plant.states_outside_domain() > 0)
+      spdlog::warn("{} of {} states were outside the model's strain domain (RobotState.outside_model_domain)",
+                   plant.states_outside_domain(), c.states);
     const cosim::LatencySummary lat = master.loop_latency();
     const auto ns = [](double us) { return static_cast<std::int64_t>(std::llround(us * 1e3)); };
     app::write_report(report_path, "physics",
@@ -127,6 +132,7 @@ int main(int argc, char** argv) {
                        {"commands_rejected", static_cast<std::int64_t>(c.commands_rejected)},
                        {"commands_clamped", static_cast<std::int64_t>(c.commands_clamped)},
                        {"solver_failures", static_cast<std::int64_t>(c.solver_failures)},
+                       {"states_outside_domain", plant.states_outside_domain()},
                        {"deadline_misses", static_cast<std::int64_t>(c.deadline_misses)},
                        {"plant_ns", ns(c.plant_seconds * 1e6)}, {"wait_ns", ns(c.wait_seconds * 1e6)},
                        {"loop_ns", ns(c.loop_seconds * 1e6)},

@@ -63,6 +63,7 @@ TEST(DdsConvert, EveryFieldSurvivesTheRoundTrip) {
   s.tension = {1.5, 0, 3};
   s.solver_status = cosim::SolverStatus::non_finite;
   s.solver_message = "NaN in q";
+  s.outside_model_domain = true;
   const cosim::RobotState sb = from_idl(to_idl(s));
   EXPECT_EQ(sb.q, s.q);
   EXPECT_EQ(sb.q_dot, s.q_dot);
@@ -71,6 +72,7 @@ TEST(DdsConvert, EveryFieldSurvivesTheRoundTrip) {
   EXPECT_EQ(sb.tension, s.tension);
   EXPECT_EQ(sb.solver_status, cosim::SolverStatus::non_finite);
   EXPECT_EQ(sb.solver_message, "NaN in q");
+  EXPECT_TRUE(sb.outside_model_domain);
 
   cosim::Status st;
   st.robot_id = "arm7";
