@@ -1,6 +1,7 @@
 #include "cosim/tension_schedule.hpp"
 
 #include "app/csv.hpp"
+#include "app/printable.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -19,7 +20,7 @@ double number(const std::string& cell, const std::string& where, const std::stri
   char* end = nullptr;
   const double v = std::strtod(cell.c_str(), &end);
   if (cell.empty() || end != cell.c_str() + cell.size() || errno == ERANGE || !std::isfinite(v)) {
-    throw std::runtime_error(where + ": " + column + " = \"" + cell + "\" is not a finite number");
+    throw std::runtime_error(where + ": " + column + " = \"" + app::printable(cell) + "\" is not a finite number");
   }
   return v;
 }
@@ -54,11 +55,11 @@ TensionSchedule TensionSchedule::parse_csv(const std::string& text, const std::s
     const auto cells = app::split_csv_line(line);
     if (!header) {
       if (cells.size() < 2 || cells[0] != "t") {
-        throw std::runtime_error(where + ": header must be t,T0,T1,… (got \"" + line + "\")");
+        throw std::runtime_error(where + ": header must be t,T0,T1,… (got \"" + app::printable(line) + "\")");
       }
       for (std::size_t i = 1; i < cells.size(); ++i) {
         if (cells[i] != tendon_column(i - 1)) {
-          throw std::runtime_error(where + ": header column " + std::to_string(i + 1) + " = \"" + cells[i] +
+          throw std::runtime_error(where + ": header column " + std::to_string(i + 1) + " = \"" + app::printable(cells[i]) +
                                    "\", expected " + tendon_column(i - 1));
         }
       }

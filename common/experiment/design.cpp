@@ -11,6 +11,7 @@
 #include <google/protobuf/text_format.h>
 
 #include "app/number.hpp"
+#include "app/printable.hpp"
 #include "learn/sha256.hpp"
 #include "orchestrate/scenario.hpp"
 #include "rod/config.hpp"
@@ -41,7 +42,8 @@ std::string print(const pb::Message& m) {
 class Errors : public pb::io::ErrorCollector {
  public:
   void AddError(int line, int column, const std::string& message) override {
-    if (text.empty()) text = "line " + std::to_string(line + 1) + ", column " + std::to_string(column + 1) + ": " + message;
+    if (text.empty())
+      text = "line " + std::to_string(line + 1) + ", column " + std::to_string(column + 1) + ": " + app::printable(message, 200);
   }
   std::string text;
 };

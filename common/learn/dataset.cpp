@@ -53,6 +53,15 @@ void validate(const Dataset& d, const std::string& what) {
     if (d.tension_min[j] > d.tension_max[j])
       fail(what, "tension_min[" + std::to_string(j) + "]", app::number(d.tension_min[j]),
            "exceeds tension_max " + app::number(d.tension_max[j]));
+  // every tau_i inside the range the file declares: tension_min[j] <= tau_i[j] <= tension_max[j]
+  for (Eigen::Index i = 0; i < d.n_samples(); ++i)
+    for (Eigen::Index j = 0; j < d.n_tendons(); ++j)
+      if (!(d.tension(j, i) >= d.tension_min[j] && d.tension(j, i) <= d.tension_max[j]))
+        fail(what, "tension[" + std::to_string(i * d.n_tendons() + j) + "] (sample " + std::to_string(i) + ", tendon " +
+                       std::to_string(j) + ")",
+             app::number(d.tension(j, i)),
+             "outside the declared range [tension_min[" + std::to_string(j) + "], tension_max[" + std::to_string(j) +
+                 "]] = [" + app::number(d.tension_min[j]) + ", " + app::number(d.tension_max[j]) + "] N");
 }
 
 std::string serialize_dataset(const Dataset& d) {

@@ -23,8 +23,9 @@ struct Dataset {
   double time(Eigen::Index i) const { return static_cast<double>(i) * sample_period_s; }  // t_i [s]
 };
 
-// Throws FileError("WHAT: FIELD = VALUE: why") unless sizes agree, n >= 2, m >= 1, T > 0 and every value
-// is finite with tension_min <= tension_max.
+// Throws FileError("WHAT: FIELD = VALUE: why") unless sizes agree, n >= 2, m >= 1, T > 0, every value
+// is finite, tension_min <= tension_max and every tension lies in the range the file declares,
+// tension_min[j] <= tau_i[j] <= tension_max[j] (the field names the sample and the tendon).
 void validate(const Dataset& data, const std::string& what);
 
 // Binary Protobuf. load_dataset validates and, when sha256 is given, returns the hex SHA-256 of the bytes.

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "app/number.hpp"
+#include "app/printable.hpp"
 #include "learn/file_error.hpp"
 
 namespace softloop::learn {
@@ -73,8 +74,45 @@ void check_names(const std::string& what, const std::string& field,
          a_model(kind) + " has " + std::to_string(want.size()));
   for (std::size_t i = 0; i < want.size(); ++i)
     if (got.Get(static_cast<int>(i)) != want[i])
-      fail(what, field + "[" + std::to_string(i) + "]", "'" + got.Get(static_cast<int>(i)) + "'",
+      fail(what, field + "[" + std::to_string(i) + "]", "'" + app::printable(got.Get(static_cast<int>(i))) + "'",
            a_model(kind) + " has '" + want[i] + "' there");
+}
+
+// The training report's numbers lie in the ranges the format declares (idl/learn.proto): errors >= 0 (NaN:
+// an empty subset), mu, gradient and seconds finite and >= 0, best_epoch <= epochs, at most one history record
+// per epoch.
+void check_report(const std::string& what, const pb::TrainingReport& r) {
+  const auto non_negative = [&](const std::string& field, double v) {
+    if (!(std::isfinite(v) && v >= 0.0)) fail(what, field, app::number(v), "must be finite and >= 0");
+  };
+  const auto error = [&](const std::string& field, double v) {
+    if (!std::isnan(v) && !(std::isfinite(v) && v >= 0.0))
+      fail(what, field, app::number(v), "must be finite and >= 0 (or NaN: an empty subset)");
+  };
+  error("report.train_mse", r.train_mse());
+  error("report.validation_mse", r.validation_mse());
+  error("report.test_mse", r.test_mse());
+  error("report.train_rmse", r.train_rmse());
+  error("report.validation_rmse", r.validation_rmse());
+  error("report.test_rmse", r.test_rmse());
+  non_negative("report.seconds", r.seconds());
+  non_negative("report.mu_final", r.mu_final());
+  if (r.best_epoch() > r.epochs())
+    fail(what, "report.best_epoch", std::to_string(r.best_epoch()), "exceeds report.epochs = " + std::to_string(r.epochs()));
+  if (static_cast<std::uint64_t>(r.history_size()) > static_cast<std::uint64_t>(r.epochs()) + 1)
+    fail(what, "report.history", std::to_string(r.history_size()) + " records",
+         "more than report.epochs + 1 = " + std::to_string(static_cast<std::uint64_t>(r.epochs()) + 1));
+  for (int i = 0; i < r.history_size(); ++i) {
+    const pb::EpochRecord& e = r.history(i);
+    const std::string at = "report.history[" + std::to_string(i) + "]";
+    if (e.epoch() > r.epochs())
+      fail(what, at + ".epoch", std::to_string(e.epoch()), "exceeds report.epochs = " + std::to_string(r.epochs()));
+    non_negative(at + ".mu", e.mu());
+    error(at + ".train_mse", e.train_mse());
+    error(at + ".validation_mse", e.validation_mse());
+    error(at + ".test_mse", e.test_mse());
+    non_negative(at + ".gradient", e.gradient());
+  }
 }
 
 }  // namespace
@@ -148,8 +186,9 @@ TrainedModel parse_model(const std::string& bytes, const std::string& what, std:
   m.output_scaling = from_pb(what, "output_scaling", f.output_scaling(), K);
   m.dataset_sha256 = f.dataset_sha256();
   if (m.dataset_sha256.size() != 64 || m.dataset_sha256.find_first_not_of("0123456789abcdef") != std::string::npos)
-    fail(what, "dataset_sha256", "'" + m.dataset_sha256 + "'", "expected 64 lower-case hex digits");
+    fail(what, "dataset_sha256", "'" + app::printable(m.dataset_sha256) + "'", "expected 64 lower-case hex digits");
   m.dataset_source = f.dataset_source();
+  check_report(what, f.report());
   m.report = f.report();
   return m;
 }

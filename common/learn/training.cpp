@@ -10,6 +10,9 @@
 namespace softloop::learn {
 namespace {
 
+// "a forward1", "an inverse"
+std::string a_or_an(const std::string& kind) { return (kind.rfind("inverse", 0) == 0 ? "an " : "a ") + kind; }
+
 // RMS error per target component in target units, on the given columns.
 double rmse_units(const TrainedModel& m, const Regression& r, const std::vector<long>& idx) {
   if (idx.empty()) return std::numeric_limits<double>::quiet_NaN();
@@ -23,11 +26,29 @@ double rmse_units(const TrainedModel& m, const Regression& r, const std::vector<
 
 }  // namespace
 
+void check_hidden(ModelKind kind, long n_tendons, long hidden, const std::string& flag) {
+  if (hidden == 0) hidden = default_hidden(kind);
+  if (hidden < 1) throw std::invalid_argument(flag + " = " + std::to_string(hidden) + ": must be >= 1");
+  const long I = static_cast<long>(input_names(kind, n_tendons).size());
+  const long K = static_cast<long>(output_names(kind, n_tendons).size());
+  // P = H (I + 1) + K (H + 1): W1, b1, W2, b2
+  const auto weights = [&](long H) { return static_cast<double>(H) * static_cast<double>(I + 1 + K) + static_cast<double>(K); };
+  if (weights(hidden) > static_cast<double>(kMaxWeights)) {
+    const long largest = (kMaxWeights - K) / (I + 1 + K);
+    std::ostringstream m;
+    m << flag << " = " << hidden << ": " << a_or_an(to_string(kind)) << " network with " << hidden << " hidden units has "
+      << static_cast<long long>(weights(hidden)) << " weights; Levenberg-Marquardt's normal equations allow at most "
+      << kMaxWeights << " (" << kMaxWeights << "^2 doubles = 512 MiB): at most " << largest << " hidden units for "
+      << n_tendons << " tendons";
+    throw std::invalid_argument(m.str());
+  }
+}
+
 TrainedModel train_model(const Dataset& data, const std::string& dataset_sha256, const TrainOptions& o,
                          const std::function<void(const EpochInfo&)>& progress) {
   validate(data, "training dataset");
   const long hidden = o.hidden == 0 ? default_hidden(o.kind) : o.hidden;
-  if (hidden < 1) throw std::invalid_argument("hidden = " + std::to_string(o.hidden) + ": must be >= 1");
+  check_hidden(o.kind, data.n_tendons(), hidden, "hidden");
   const Regression r = make_regression(data, o.kind);
 
   TrainedModel m;

@@ -23,6 +23,15 @@ struct TrainOptions {
   std::uint64_t seed = 1;  // weights from seed, dividerand from a stream derived from it
 };
 
+// Most weights a network may have: Levenberg-Marquardt holds the P x P normal equations J^T J (and a copy for
+// each mu trial), 8192^2 doubles = 512 MiB. The paper's forward2 with 40 hidden units has P = 523.
+constexpr long kMaxWeights = 8192;
+
+// Throws std::invalid_argument "FLAG = H: ..." naming the flag unless 1 <= hidden (0: the kind's default)
+// and the network of `kind` for `n_tendons` has at most kMaxWeights weights (the message gives the largest
+// hidden size allowed).
+void check_hidden(ModelKind kind, long n_tendons, long hidden, const std::string& flag);
+
 // Trains a model on `data`; `dataset_sha256` is recorded in the model (hex, 64 characters).
 TrainedModel train_model(const Dataset& data, const std::string& dataset_sha256, const TrainOptions& options,
                          const std::function<void(const EpochInfo&)>& progress = {});

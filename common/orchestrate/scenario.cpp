@@ -11,6 +11,8 @@
 #include <google/protobuf/text_format.h>
 
 #include "app/number.hpp"
+#include "app/printable.hpp"
+#include "learn/model_file.hpp"
 #include "planner/paths.hpp"
 #include "rod/config.hpp"
 
@@ -91,7 +93,8 @@ Time make_builtin_time() {
 class ErrorCollector : public google::protobuf::io::ErrorCollector {
  public:
   void AddError(int line, int column, const std::string& message) override {
-    if (text.empty()) text = "line " + std::to_string(line + 1) + ", column " + std::to_string(column + 1) + ": " + message;
+    if (text.empty())
+      text = "line " + std::to_string(line + 1) + ", column " + std::to_string(column + 1) + ": " + app::printable(message, 200);
   }
   void AddWarning(int, int, const std::string&) override {}
   std::string text;
@@ -99,8 +102,9 @@ class ErrorCollector : public google::protobuf::io::ErrorCollector {
 
 struct Check {
   std::string origin;
+  // `value` may quote the file's strings: escaped for the terminal (app::printable)
   [[noreturn]] void fail(const std::string& field, const std::string& value, const std::string& why) const {
-    throw ScenarioError(origin + ": " + field + " = " + value + ": " + why);
+    throw ScenarioError(origin + ": " + field + " = " + app::printable(value, 400) + ": " + why);
   }
   static std::string num(double v) { return app::number(v); }
   void positive(const std::string& field, double v) const {
@@ -118,7 +122,17 @@ struct Check {
            "the period 1/rate must be a whole multiple of time.macro_step_s = " + num(step_s) + " s");
     }
   }
-  void latency(const std::string& field, double v) const { non_negative(field, v); }
+  // A delay takes effect at macro-step boundaries only (lockstep runs on the macro-step grid): a latency must
+  // be a whole number of macro steps, as a period is, or the run would silently use the next multiple.
+  void latency(const std::string& field, double v, double step_s) const {
+    non_negative(field, v);
+    const double n = v / step_s;
+    if (std::abs(n - std::round(n)) > 1e-6) {
+      fail(field, num(v), "must be a whole multiple of time.macro_step_s = " + num(step_s) +
+                              " s (a delay takes effect at a macro-step boundary: this one would act as " +
+                              num(std::ceil(n) * step_s) + " s)");
+    }
+  }
   void log_level(const std::string& field, const Launch& l) const {
     static const std::set<std::string> levels{"trace", "debug", "info", "warn", "error", "critical", "off"};
     if (!levels.count(l.log_level())) fail(field + ".log_level", "\"" + l.log_level() + "\"", "unknown log level");
@@ -175,6 +189,10 @@ void validate(const Scenario& s, const Check& c) {
   static const std::regex name_re("[a-z0-9_]+");
   std::set<std::string> names;
   bool trained = false;
+  // [s] the sample period of the models a TRACK phase gets from models_dir or an earlier TRAIN phase (0: none
+  // known yet); a learned model only predicts one step of the period it was trained at
+  double trained_period_s = 0;
+  std::string trained_from;
   if (s.has_models_dir()) {
     // Already-trained models stand in for every TRAIN phase: the folder must hold what a TRAIN phase writes.
     if (!fs::is_directory(s.models_dir())) c.fail("models_dir", "\"" + s.models_dir() + "\"", "no such folder");
@@ -185,6 +203,16 @@ void validate(const Scenario& s, const Check& c) {
     }
     trained = true;
   }
+  // The sample period [s] of a model file, read before anything runs so that a controller rate the model cannot
+  // run at is refused here, not after a training phase; 0 for a file that is not a readable model (the
+  // controller refuses that one itself, naming the file and the field).
+  const auto model_period = [](const std::string& path) {
+    try {
+      return learn::load_model_file(path).sample_period_s;
+    } catch (const std::exception&) {
+      return 0.0;
+    }
+  };
   for (int i = 0; i < s.phases_size(); ++i) {
     const Phase& ph = s.phases(i);
     const std::string at = "phases[" + std::to_string(i) + "]";
@@ -215,7 +243,7 @@ void validate(const Scenario& s, const Check& c) {
     }
     c.log_level(pp + "physics.launch", p.physics().launch());
     c.on_grid(pp + "sensing.rate_hz", p.sensing().rate_hz(), step);
-    c.latency(pp + "sensing.latency_s", p.sensing().latency_s());
+    c.latency(pp + "sensing.latency_s", p.sensing().latency_s(), step);
     c.non_negative(pp + "sensing.jitter_s", p.sensing().jitter_s());
     c.non_negative(pp + "sensing.noise_sigma_m", p.sensing().noise_sigma_m());
     const double drop = p.sensing().drop_probability();
@@ -224,7 +252,7 @@ void validate(const Scenario& s, const Check& c) {
     if (ph.kind() == TRAIN) {
       const Trainer& tr = p.trainer();
       c.on_grid(pp + "trainer.rate_hz", tr.rate_hz(), step);
-      c.latency(pp + "trainer.latency_s", tr.latency_s());
+      c.latency(pp + "trainer.latency_s", tr.latency_s(), step);
       c.positive(pp + "trainer.babble_duration_s", tr.babble_duration_s());
       if (tr.epochs() < 1) c.fail(pp + "trainer.epochs", std::to_string(tr.epochs()), "must be at least 1");
       if (tr.hidden_forward() < 1) c.fail(pp + "trainer.hidden_forward", std::to_string(tr.hidden_forward()), "must be at least 1");
@@ -234,10 +262,14 @@ void validate(const Scenario& s, const Check& c) {
       }
       c.log_level(pp + "trainer.launch", tr.launch());
       trained = true;
+      if (!s.has_models_dir()) {  // (with models_dir the phase is skipped: the models come from there)
+        trained_period_s = 1.0 / tr.rate_hz();  // the trainer samples at its rate (DatasetBuilder period)
+        trained_from = at + ".processes.trainer.rate_hz = " + Check::num(tr.rate_hz()) + " Hz";
+      }
     } else if (ph.kind() == TRACK) {
       const Controller& co = p.controller();
       c.on_grid(pp + "controller.rate_hz", co.rate_hz(), step);
-      c.latency(pp + "controller.latency_s", co.latency_s());
+      c.latency(pp + "controller.latency_s", co.latency_s(), step);
       c.non_negative(pp + "controller.start_delay_s", co.start_delay_s());
       c.positive(pp + "controller.measurement_timeout_s", co.measurement_timeout_s());
       c.non_negative(pp + "controller.max_target_step_m", co.max_target_step_m());
@@ -247,14 +279,30 @@ void validate(const Scenario& s, const Check& c) {
         c.fail(pp + "controller", "{ law: \"" + co.law() + "\" }", e.what());
       }
       c.log_level(pp + "controller.launch", co.launch());
+      double period_s = trained_period_s;
+      std::string period_from = trained_from;
       if (co.has_model_file()) {
         if (!fs::exists(co.model_file())) c.fail(pp + "controller.model_file", "\"" + co.model_file() + "\"", "no such file");
+        period_s = model_period(co.model_file());
+        period_from = pp + "controller.model_file \"" + co.model_file() + "\"";
       } else if (!trained) {
         c.fail(pp + "controller.model_file", "unset", "no model file and no earlier TRAIN phase to take it from");
+      } else if (trained_from.empty()) {
+        // models_dir, no TRAIN phase run before this one: the file the law will load
+        const std::string file =
+            (fs::path(s.models_dir()) / (std::string(control::required_model(law_options(co).kind)) + ".pb")).string();
+        period_s = model_period(file);
+        period_from = "models_dir \"" + file + "\"";
+      }
+      if (period_s > 0 && !(std::abs(1.0 / co.rate_hz() - period_s) <= 1e-9 * period_s)) {
+        c.fail(pp + "controller.rate_hz", Check::num(co.rate_hz()),
+               "the " + std::string(control::required_model(law_options(co).kind)) + " model is trained at the sample period " +
+                   Check::num(period_s) + " s (" + period_from + "); a learned model only predicts one step of the "
+                   "period it was trained at, so the controller must run at " + Check::num(1.0 / period_s) + " Hz");
       }
       const Planner& pl = p.planner();
       c.on_grid(pp + "planner.rate_hz", pl.rate_hz(), step);
-      c.latency(pp + "planner.latency_s", pl.latency_s());
+      c.latency(pp + "planner.latency_s", pl.latency_s(), step);
       c.log_level(pp + "planner.launch", pl.launch());
       if (pl.has_workspace_file()) {
         if (!fs::exists(pl.workspace_file())) c.fail(pp + "planner.workspace_file", "\"" + pl.workspace_file() + "\"", "no such file");

@@ -1,6 +1,7 @@
 #include "orchestrate/tracking.hpp"
 
 #include "app/csv.hpp"
+#include "app/printable.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -14,7 +15,7 @@ std::size_t Table::column(const std::string& name) const {
   for (std::size_t i = 0; i < columns.size(); ++i) {
     if (columns[i] == name) return i;
   }
-  throw std::runtime_error(origin + ": no column '" + name + "'");
+  throw std::runtime_error(origin + ": no column '" + app::printable(name) + "'");
 }
 
 Table read_csv(const std::string& path) {
@@ -41,7 +42,7 @@ Table read_csv(const std::string& path) {
       const auto r = std::from_chars(b, e, row[i]);
       if (r.ec != std::errc() || r.ptr != e) {
         throw std::runtime_error(path + ": line " + std::to_string(n) + ", column " + t.columns[i] + ": '" +
-                                 fields[i] + "' is not a number");
+                                 app::printable(fields[i]) + "' is not a number");
       }
     }
     t.rows.push_back(std::move(row));

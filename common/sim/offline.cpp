@@ -3,9 +3,12 @@
 #include "app/atomic_file.hpp"
 #include "app/csv.hpp"
 #include "app/number.hpp"
+#include "app/printable.hpp"
+#include "app/same_file.hpp"
 #include "cosim/tension_schedule.hpp"
 #include "rod/config.hpp"
 #include "rod/kinematics.hpp"
+#include "rod/strain_domain.hpp"
 #include "sim/initial_state.hpp"
 #include "sim/statics.hpp"
 
@@ -49,9 +52,9 @@ double parse_number(const std::string& text, const std::string& where) {
   try {
     v = std::stod(text, &used);
   } catch (...) {
-    throw InputError(where + " = '" + text + "': not a number");
+    throw InputError(where + " = '" + app::printable(text) + "': not a number");
   }
-  if (used != text.size()) throw InputError(where + " = '" + text + "': not a number");
+  if (used != text.size()) throw InputError(where + " = '" + app::printable(text) + "': not a number");
   if (!std::isfinite(v)) throw InputError(where + " = " + text + ": must be finite");
   return v;
 }
@@ -150,6 +153,13 @@ std::unique_ptr<app::AtomicFile> open_output(const std::string& path) {
 
 OfflineSummary run_offline(const OfflineOptions& o) {
   if (o.out_path.empty()) throw InputError("--out: an output file is required");
+  try {
+    app::refuse_output_over_input({"--out", o.out_path}, {{"--model", o.model_path},
+                                                           {"--inputs", o.inputs_path.value_or("")},
+                                                           {"--initial", o.initial}});
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
   const auto model = rod::load_model(o.model_path);
   OfflineSummary summary;
   summary.model = model->name;
@@ -169,6 +179,10 @@ OfflineSummary run_offline(const OfflineOptions& o) {
     const lie::Pose g = rod::tip_pose(*model, r.q);
     file->stream() << csv_header(*model, o.rates) << '\n';
     Eigen::Quaterniond orientation(Eigen::Matrix3d(g.topLeftCorner<3, 3>()));
+    if (const rod::Stretch stretch = rod::min_stretch(*model, r.q); !rod::in_domain(stretch)) {
+      summary.rows_outside_domain = 1;
+      summary.first_outside = rod::describe(*model, stretch);
+    }
     write_row(file->stream(), 0.0, g.topRightCorner<3, 1>(), orientation.normalized(), T, r.q,
               o.rates ? Eigen::VectorXd(Eigen::VectorXd::Zero(model->n_q())) : Eigen::VectorXd());
     file->commit();
@@ -183,6 +197,14 @@ OfflineSummary run_offline(const OfflineOptions& o) {
     throw InputError("--duration = " + app::number(o.duration) + ": must be > 0");
   if (!(o.dt_out > 0.0) || !std::isfinite(o.dt_out))
     throw InputError("--dt-out = " + app::number(o.dt_out) + ": must be > 0");
+  // Output times are k dt_out on a double clock; the co-simulation's resolution is 1 ns (cosim::SimTime),
+  // and a run writes at most kMaxOutputRows rows (1e7 rows of 1 section: about 2 GB of CSV).
+  if (o.dt_out < kMinOutputPeriod)
+    throw InputError("--dt-out = " + app::number(o.dt_out) + ": must be >= " + app::number(kMinOutputPeriod) +
+                     " s (the time resolution)");
+  if (o.duration / o.dt_out > static_cast<double>(kMaxOutputRows))
+    throw InputError("--dt-out = " + app::number(o.dt_out) + ": --duration " + app::number(o.duration) + " s would give " +
+                     app::number(std::floor(o.duration / o.dt_out)) + " rows, more than " + std::to_string(kMaxOutputRows));
   if (o.inputs_path && o.step) throw InputError("--inputs and --step: give one of them");
   TensionSchedule schedule;
   if (o.inputs_path) schedule = read_tension_csv(*o.inputs_path, *model);
@@ -204,6 +226,9 @@ OfflineSummary run_offline(const OfflineOptions& o) {
   double wall = 0.0;
   sim.set_tensions(schedule.at(0.0, m));
   auto write_current = [&] {
+    const rod::Stretch stretch = rod::min_stretch(*model, sim.q());
+    if (!rod::in_domain(stretch) && summary.rows_outside_domain++ == 0)
+      summary.first_outside = "t = " + app::number(sim.time()) + " s: " + rod::describe(*model, stretch);
     const TipPose p = sim.tip_pose();
     write_row(file->stream(), sim.time(), p.position, p.orientation, sim.tensions(), sim.q(),
               o.rates ? sim.q_dot() : Eigen::VectorXd());
@@ -251,6 +276,7 @@ std::string to_json(const OfflineSummary& s) {
   m.set_rhs_evals(s.rhs_evals);
   m.set_jac_evals(s.jac_evals);
   m.set_rows(s.rows);
+  m.set_rows_outside_domain(s.rows_outside_domain);
   m.set_out(s.out);
   google::protobuf::util::JsonPrintOptions o;
   o.preserve_proto_field_names = true;

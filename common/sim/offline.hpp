@@ -38,6 +38,9 @@ TensionSchedule parse_step(const std::string& spec, const rod::RodModel& model);
 // "T0,T1,..." checked against the model (for --tensions).
 Eigen::VectorXd parse_tensions(const std::string& list, const rod::RodModel& model, const std::string& what);
 
+constexpr double kMinOutputPeriod = 1e-9;  // [s] the smallest --dt-out: the time resolution (1 ns)
+constexpr long kMaxOutputRows = 10'000'000;  // the most rows --duration / --dt-out may ask for
+
 struct OfflineOptions {
   std::string model_path;
   std::string out_path;
@@ -65,6 +68,8 @@ struct OfflineSummary {
   double real_time_factor = 0.0;
   long steps = 0, rhs_evals = 0, jac_evals = 0;
   long rows = 0;
+  long rows_outside_domain = 0;  // rows outside the model's strain domain (rod/strain_domain.hpp)
+  std::string first_outside;     // where the first of them is (rod::describe), "" if none
   std::string out;
 };
 

@@ -1,5 +1,6 @@
 #include "sim/simulator.hpp"
 
+#include "app/number.hpp"
 #include "rod/data.hpp"
 #include "rod/dynamics.hpp"
 #include "rod/kinematics.hpp"
@@ -411,6 +412,19 @@ Simulator::Simulator(std::shared_ptr<const rod::RodModel> model, SolverOptions o
     throw std::invalid_argument("Simulator: tolerances must be > 0 (rel_tol = " + std::to_string(options.rel_tol) +
                                 ", abs_tol = " + std::to_string(options.abs_tol) +
                                 ", rate_abs_tol = " + std::to_string(options.rate_abs_tol) + ")");
+  if (options.dynamics == Dynamics::first_order) {
+    // D q_dot - F_drag = f (eq. 3) has a unique q_dot only for D = B^T (int Upsilon dX) B positive definite,
+    // Upsilon = eta diag(I, 3J, 3J, 3A, A, A): every section needs a shear viscosity eta > 0.
+    for (std::size_t i = 0; i < model->sections.size(); ++i) {
+      const rod::Section& sec = model->sections[i];
+      if (!(sec.material.eta > 0.0))
+        throw std::invalid_argument("model '" + model->name + "': sections[" + std::to_string(i) + "]" +
+                                    (sec.name.empty() ? "" : " (" + sec.name + ")") + ".material.shear_viscosity = " +
+                                    app::number(sec.material.eta) +
+                                    ": the first-order model (eq. 3, D q_dot - F_drag = f) needs D > 0, so a shear "
+                                    "viscosity > 0 in every section; use the second-order model for an undamped rod");
+    }
+  }
   impl_ = std::make_unique<Impl>(std::move(model), options);
   const StaticsResult eq = solve_statics(impl_->model, Eigen::VectorXd::Zero(impl_->model.n_tendons()));
   if (!eq.ok) throw std::runtime_error("Simulator: no unloaded equilibrium for model '" + impl_->model.name + "': " + eq.message);

@@ -7,6 +7,7 @@
 
 #include "app/atomic_file.hpp"
 #include "app/logging.hpp"
+#include "app/same_file.hpp"
 #include "app/shutdown.hpp"
 #include "cosim/participant.hpp"
 #include "cosim/tension_schedule.hpp"
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   try {
     app::init_logging("cmd", log_level);
     app::install_stop_handlers();
+    app::refuse_output_over_input({"--record", record}, {{"--inputs", inputs}});
     const auto schedule = cosim::TensionSchedule::load_csv(inputs);
     // the record: written to RECORD.partial, renamed to RECORD when the run finished (else the partial file stays)
     std::optional<app::AtomicFile> file;

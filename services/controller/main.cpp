@@ -2,15 +2,16 @@
 // control/law.hpp) as a co-simulation participant (control/controller_node.hpp):
 // PoseMeasurement + Setpoint (+ ModelUpdate) -> TendonCommand.
 
-#include <fstream>
-
 #include <cstdio>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "app/atomic_file.hpp"
 #include "app/logging.hpp"
 #include "app/report.hpp"
+#include "app/same_file.hpp"
 #include "app/shutdown.hpp"
 #include "control/controller_node.hpp"
 #include "control/learned_models.hpp"
@@ -83,6 +84,8 @@ int main(int argc, char** argv) {
       range.tension_min(i) = rod->tendon(i).tension_min;
       range.tension_max(i) = rod->tendon(i).tension_max;
     }
+    app::refuse_output_over_input({"--commands-csv", csv_path}, {{"--robot-model", robot_model}, {"--model", model_file}});
+    app::refuse_output_over_input({"--report", report_path}, {{"--robot-model", robot_model}, {"--model", model_file}});
     std::shared_ptr<control::Law> control_law;
     if (!model_file.empty()) control_law = control::load_law(law, model_file);
     control::ControllerNodeOptions o;
@@ -94,12 +97,11 @@ int main(int argc, char** argv) {
     o.control.measurement_timeout_ns = cosim::from_seconds(timeout_s, "--measurement-timeout");
     o.control.on_loss = on_loss;
     o.latency_ns = cosim::from_seconds(latency_s, "--latency");
-    std::ofstream csv;
-    if (!csv_path.empty()) {
-      csv.open(csv_path);
-      if (!csv) throw std::runtime_error(csv_path + ": cannot write");
-    }
-    control::ControllerNode node(control_law, range, o, csv_path.empty() ? nullptr : &csv);
+    // the commands file: written to CSV.partial, renamed to CSV unless the run failed (then the partial file
+    // stays, under a name that says so)
+    std::optional<app::AtomicFile> csv;
+    if (!csv_path.empty()) csv.emplace(csv_path, app::Unfinished::keep);
+    control::ControllerNode node(control_law, range, o, csv ? &csv->stream() : nullptr);
 
     cosim::ParticipantOptions p = control::ControllerNode::participant_options(service.robot_id);
     p.timeout = std::chrono::milliseconds(static_cast<long>(service.timeout_s * 1000));
@@ -116,7 +118,7 @@ int main(int argc, char** argv) {
           t_s = cosim::to_seconds(in.t);
         },
         [] { return app::stop_requested(); });
-    csv.close();
+    if (csv && result.outcome != cosim::RunOutcome::failed) csv->commit();
     const auto& c = node.controller().counters();
     app::write_report(report_path, "controller",
                               {{"steps", c.steps}, {"control", c.control}, {"start_delay", c.start_delay},

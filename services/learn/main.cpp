@@ -6,12 +6,16 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <functional>
 #include <iostream>
 #include <sstream>
 
+#include "app/atomic_file.hpp"
 #include "app/logging.hpp"
+#include "app/same_file.hpp"
 #include "app/shutdown.hpp"
 #include "learn/babbling.hpp"
 #include "learn/dataset.hpp"
@@ -28,6 +32,7 @@
 namespace {
 
 using namespace softloop;
+namespace fs = std::filesystem;
 
 struct BabbleArgs {
   std::string model, out, signal = "babble";
@@ -44,6 +49,7 @@ int babble(const BabbleArgs& a) {
   if (!(a.duration_s > 0.0) || !(a.rate_hz > 0.0))
     throw std::invalid_argument("--duration and --rate must be > 0 (got " + std::to_string(a.duration_s) + " s, " +
                                 std::to_string(a.rate_hz) + " Hz)");
+  app::refuse_output_over_input({"--out", a.out}, {{"--model", a.model}});
   const auto model = rod::load_model(a.model);
   const long m = model->n_tendons();
   Eigen::VectorXd lo(m), hi(m);
@@ -131,8 +137,18 @@ int train(const TrainArgs& a) {
   o.lm.max_fail = a.max_fail;
   o.divide = a.divide;
   o.seed = a.seed;
+  // Before anything is read or trained: the outputs must not destroy an input, and must be writable (both
+  // are written aside and renamed into place together when training is done, so a failure leaves neither).
+  app::refuse_output_over_input({"--out", a.out}, {{"--data", a.data}});
+  app::refuse_output_over_input({"--history-csv", a.history_csv}, {{"--data", a.data}, {"--out", a.out}});
+  if (!a.history_csv.empty() && fs::absolute(a.history_csv).lexically_normal() == fs::absolute(a.out).lexically_normal())
+    throw std::invalid_argument("--history-csv = " + a.history_csv + ": is the same file as --out = " + a.out);
   std::string sha;
   const learn::Dataset d = learn::load_dataset(a.data, &sha);
+  learn::check_hidden(a.kind, d.n_tendons(), a.hidden, "--hidden");
+  app::AtomicFile model_file(a.out);
+  std::optional<app::AtomicFile> history;
+  if (!a.history_csv.empty()) history.emplace(a.history_csv);
   spdlog::info("training {} (hidden {}) on {} samples of {}", learn::to_string(a.kind), o.hidden ? o.hidden : learn::default_hidden(o.kind),
                d.n_samples(), a.data);
   const learn::TrainedModel m = learn::train_model(d, sha, o, [&](const learn::EpochInfo& e) {
@@ -142,12 +158,13 @@ int train(const TrainArgs& a) {
                   e.train_mse, e.validation_mse, e.gradient);
     std::fflush(stdout);
   });
-  learn::save_model_file(m, a.out);
-  if (!a.history_csv.empty()) {
-    std::ofstream csv(a.history_csv);
-    if (!csv) throw learn::FileError(a.history_csv + ": cannot open for writing");
-    learn::write_history_csv(m, csv);
+  const std::string bytes = learn::serialize_model(m);
+  model_file.stream().write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (history) {
+    learn::write_history_csv(m, history->stream());
+    history->commit();
   }
+  model_file.commit();
   std::cout << learn::report_json(m) << std::endl;
   return 0;
 }
@@ -183,16 +200,16 @@ struct ExportArgs {
 };
 
 int export_csv(const ExportArgs& a) {
+  app::refuse_output_over_input({"--out", a.out}, {{"--data", a.data}, {"--model", a.model}});
   const learn::Dataset d = learn::load_dataset(a.data);
-  std::ofstream out(a.out);
-  if (!out) throw learn::FileError(a.out + ": cannot open for writing");
+  // written aside and renamed when complete: a failure leaves no CSV
+  app::AtomicFile out(a.out);
   if (a.model.empty()) {
-    learn::write_dataset_csv(d, out);
+    learn::write_dataset_csv(d, out.stream());
   } else {
-    learn::write_prediction_csv(learn::load_model_file(a.model), d, out);
+    learn::write_prediction_csv(learn::load_model_file(a.model), d, out.stream());
   }
-  out.close();
-  if (!out) throw learn::FileError(a.out + ": write error");
+  out.commit();
   learn::Json j;
   j.add("out", a.out);
   j.add("rows", static_cast<long>(d.n_samples()));

@@ -1,12 +1,14 @@
 // softloop-planner: the paper's random linear paths p0 -> p1 -> p2 -> p1 over the workspace of a babbling
 // dataset, published as Setpoints; records the ground-truth tracking (planner/planner_node.hpp).
 
-#include <fstream>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "app/atomic_file.hpp"
 #include "app/logging.hpp"
+#include "app/same_file.hpp"
 #include "app/shutdown.hpp"
 #include "cosim/participant.hpp"
 #include "dds/cli.hpp"
@@ -48,16 +50,15 @@ int main(int argc, char** argv) {
     app::install_stop_handlers();
     o.paths.paths = paths;
     o.latency_ns = cosim::from_seconds(latency_s, "--latency");
+    app::refuse_output_over_input({"--tracking-csv", csv_path}, {{"--workspace", workspace_file}});
     const learn::Dataset data = learn::load_dataset(workspace_file);
     std::vector<Eigen::Vector3d> points(static_cast<std::size_t>(data.n_samples()));
     for (Eigen::Index i = 0; i < data.n_samples(); ++i) points[static_cast<std::size_t>(i)] = data.tip_position.col(i);
     planner::Workspace ws(std::move(points));
-    std::ofstream csv;
-    if (!csv_path.empty()) {
-      csv.open(csv_path);
-      if (!csv) throw std::runtime_error(csv_path + ": cannot write");
-    }
-    planner::PlannerNode node(std::move(ws), o, csv_path.empty() ? nullptr : &csv);
+    // the tracking file: written to CSV.partial, renamed to CSV unless the run failed (then the partial stays)
+    std::optional<app::AtomicFile> csv;
+    if (!csv_path.empty()) csv.emplace(csv_path, app::Unfinished::keep);
+    planner::PlannerNode node(std::move(ws), o, csv ? &csv->stream() : nullptr);
     cosim::ParticipantOptions p = planner::PlannerNode::participant_options(service.robot_id);
     p.timeout = std::chrono::milliseconds(static_cast<long>(service.timeout_s * 1000));
     service.domain.participant_name = "softloop-planner";
@@ -75,7 +76,7 @@ int main(int argc, char** argv) {
         },
         [] { return app::stop_requested(); });
     progress.update(t_s, true);
-    csv.close();
+    if (csv && result.outcome != cosim::RunOutcome::failed) csv->commit();
     const auto& c = node.counters();
     app::write_report(report_path, "planner",
                               {{"setpoints_published", c.setpoints_published}, {"states_recorded", c.states_recorded},

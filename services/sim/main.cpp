@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
     if (*t_opt) o.tensions = tensions;
     const sim::OfflineSummary s = sim::run_offline(o);
     spdlog::info("{}: {} rows, {:.3f} s simulated in {:.3f} s", s.out, s.rows, s.sim_seconds, s.wall_seconds);
+    if (s.rows_outside_domain > 0)
+      spdlog::warn("{} of {} rows are outside the model's strain domain, the first at {}; the physics is not valid "
+                   "there (rows_outside_domain)", s.rows_outside_domain, s.rows, s.first_outside);
     std::cout << sim::to_json(s) << std::endl;
     return 0;
   } catch (const rod::ConfigError& e) {

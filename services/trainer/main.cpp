@@ -11,6 +11,7 @@
 #include "control/trainer_node.hpp"
 #include "cosim/participant.hpp"
 #include "dds/cli.hpp"
+#include "learn/training.hpp"
 #include "rod/config.hpp"
 #include "rod/model.hpp"
 
@@ -49,6 +50,10 @@ int main(int argc, char** argv) {
     app::install_stop_handlers();
     o.latency_ns = cosim::from_seconds(latency_s, "--latency");
     const auto rod = rod::load_model(robot_model);
+    for (const auto kind : {learn::ModelKind::forward1, learn::ModelKind::forward2})
+      learn::check_hidden(kind, rod->n_tendons(), o.hidden_forward, "--hidden-forward");
+    for (const auto kind : {learn::ModelKind::inverse, learn::ModelKind::inverse2})
+      learn::check_hidden(kind, rod->n_tendons(), o.hidden_inverse, "--hidden-inverse");
     control::TendonRange range{Eigen::VectorXd(rod->n_tendons()), Eigen::VectorXd(rod->n_tendons())};
     for (int i = 0; i < rod->n_tendons(); ++i) {
       range.tension_min(i) = rod->tendon(i).tension_min;

@@ -20,3 +20,11 @@ foreach(exe ${softloop_executables})
     set_tests_properties(cli_smoke.${exe} PROPERTIES LABELS integration TIMEOUT 30)
   endif()
 endforeach()
+# Issue 14's findings on the real executables (tests/integration/cli/bad_input.sh).
+if(TARGET softloop-controller AND TARGET softloop-physics)
+  foreach(case commands_csv strain_flag)
+    add_test(NAME bad_input.${case}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} ${case})
+    set_tests_properties(bad_input.${case} PROPERTIES LABELS integration TIMEOUT 60)
+  endforeach()
+endif()

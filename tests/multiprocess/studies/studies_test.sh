@@ -52,8 +52,8 @@ import csv, sys
 rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["phase"] == "closed_loop" and r["ok"] == "1"]
 rms = {(r["latency_each_s"], r["noise_sigma_m"]): float(r["rms_error_m"]) for r in rows}
 for noise in ("0", "0.001"):
-    lo, hi = rms[("0", noise)], rms[("0.025", noise)]
-    print(f"noise {noise}: closed-loop RMS {lo * 1e3:.3f} mm without latency, {hi * 1e3:.3f} mm with 50 ms")
+    lo, hi = rms[("0", noise)], rms[("0.03", noise)]
+    print(f"noise {noise}: closed-loop RMS {lo * 1e3:.3f} mm without latency, {hi * 1e3:.3f} mm with 60 ms")
     assert hi > 1.2 * lo, (noise, lo, hi)
 EOP
 left=$(pgrep -f -- "$dir" || true)

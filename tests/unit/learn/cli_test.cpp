@@ -115,5 +115,69 @@ TEST_F(Cli, BadInputIsRefusedClearly) {
   EXPECT_NE(r.out.find("data.pb: "), std::string::npos) << r.out;
 }
 
+std::string read_all(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Issue 14, finding 6: an --out that names an input is refused and the input kept.
+TEST_F(Cli, AnOutputThatNamesAnInputIsRefused) {
+  const std::string data = read_all(path("data.pb"));
+  CliRun r = run("train --data " + path("data.pb") + " --kind forward1 --hidden 3 --epochs 2 --out " + path("data.pb"));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find("--out = " + path("data.pb") + ": is the same file as --data"), std::string::npos) << r.out;
+  EXPECT_EQ(read_all(path("data.pb")), data);
+  fs::create_symlink(path("data.pb"), path("link.pb"));  // another name of the same file
+  r = run("export --data " + path("data.pb") + " --out " + path("link.pb"));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find("is the same file as --data"), std::string::npos) << r.out;
+  EXPECT_EQ(read_all(path("data.pb")), data);
+  r = run("train --data " + path("data.pb") + " --kind forward1 --hidden 3 --epochs 2 --out " + path("m.pb") +
+          " --history-csv " + path("data.pb"));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find("--history-csv = " + path("data.pb") + ": is the same file as --data"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("m.pb")));
+  EXPECT_EQ(read_all(path("data.pb")), data);
+  const std::string rod = std::string(SOFTLOOP_SOURCE_DIR) + "/deploy/configs/octopus-1section.pbtxt";
+  fs::copy_file(rod, path("arm.pbtxt"));
+  r = run("babble --model " + path("arm.pbtxt") + " --duration 0.1 --out " + path("arm.pbtxt"));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find("is the same file as --model"), std::string::npos) << r.out;
+  EXPECT_EQ(read_all(path("arm.pbtxt")), read_all(rod));
+}
+
+// Issue 14, finding 6: a failed command leaves no output behind: export with a bad model writes no CSV; train
+// with an unwritable --history-csv refuses before training and writes no model.
+TEST_F(Cli, AFailureLeavesNoOutputBehind) {
+  std::ofstream(path("bad.pb")) << "garbage";
+  CliRun r = run("export --data " + path("data.pb") + " --model " + path("bad.pb") + " --out " + path("x.csv"));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_FALSE(fs::exists(path("x.csv")));
+  EXPECT_FALSE(fs::exists(path("x.csv.partial")));
+  r = run("train --data " + path("data.pb") + " --kind forward1 --hidden 3 --epochs 2 --out " + path("m.pb") +
+          " --history-csv " + path("no/such/folder/h.csv"));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find(path("no/such/folder/h.csv") + ": cannot write"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("epoch   1"), std::string::npos) << "refused before training: " << r.out;
+  EXPECT_FALSE(fs::exists(path("m.pb")));
+  // an existing model is kept as it was when the new one cannot be written
+  std::ofstream(path("old.pb")) << "the old model";
+  r = run("train --data " + path("data.pb") + " --kind forward1 --hidden 3 --epochs 2 --out " + path("old.pb") +
+          " --history-csv " + path("no/such/folder/h.csv"));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_EQ(read_all(path("old.pb")), "the old model");
+}
+
+// Issue 14, finding 7: an absurd --hidden is refused naming the flag and the limit, not with std::bad_alloc.
+TEST_F(Cli, AnOversizedNetworkIsRefusedNamingTheFlag) {
+  const CliRun r = run("train --data " + path("data.pb") + " --kind forward1 --hidden 100000 --out " + path("m.pb"));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find("--hidden = 100000: a forward1 network with 100000 hidden units has 1000003 weights"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("at most 818 hidden units for 3 tendons"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("bad_alloc"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("m.pb")));
+}
+
 }  // namespace
 }  // namespace softloop::learn

@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include "app/number.hpp"
 #include "learn/dataset.hpp"
 #include "learn/file_error.hpp"
 #include "learn/inverse_model.hpp"
@@ -98,6 +99,75 @@ TEST_F(Files, BadDatasetsAreRefused) {
   // a model file is not a dataset
   save_model_file(small_model(ModelKind::forward1), path("m.pb"));
   EXPECT_NE(error_of([&] { load_dataset(path("m.pb")); }).find("m.pb: "), std::string::npos);
+}
+
+// Issue 14, finding 5: a value the file's own ranges exclude is refused, naming the file, the sample, the tendon
+// and the value (a dataset with flipped bytes used to load with a tension of -1.64 N in a 0-3 N dataset).
+TEST_F(Files, DatasetValuesOutsideTheRangesTheFileDeclaresAreRefused) {
+  const Dataset d = small_dataset();
+  std::string bytes = serialize_dataset(d);
+  // the sign bit of tau_5[0], found by its 8 little-endian bytes in the packed repeated field
+  const double v = d.tension(0, 5);
+  const std::string pattern(reinterpret_cast<const char*>(&v), sizeof v);
+  const auto at = bytes.find(pattern);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 7] = static_cast<char>(bytes[at + 7] | 0x80);
+  write(path("flipped.pb"), bytes);
+  std::ostringstream expected;
+  expected << path("flipped.pb") << ": tension[15] (sample 5, tendon 0) = " << app::number(-v)
+           << ": outside the declared range [tension_min[0], tension_max[0]] = [0, 2] N";
+  EXPECT_EQ(error_of([&] { load_dataset(path("flipped.pb")); }), expected.str());
+  Dataset high = small_dataset();
+  high.tension(2, 59) = 2.5;
+  EXPECT_NE(error_of([&] { serialize_dataset(high); }).find("tension[179] (sample 59, tendon 2) = 2.5: outside"),
+            std::string::npos);
+
+  // 10 bytes flipped at random positions, 300 times: whatever still loads holds only values in its ranges
+  const std::string good = serialize_dataset(d);
+  std::uint64_t x = 88172645463325252ull;  // xorshift64
+  const auto next = [&] { x ^= x << 13; x ^= x >> 7; x ^= x << 17; return x; };
+  int loaded = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::string b = good;
+    for (int k = 0; k < 10; ++k) b[next() % b.size()] ^= static_cast<char>(1u << (next() % 8));
+    try {
+      const Dataset back = parse_dataset(b, "flipped");
+      ++loaded;
+      for (Eigen::Index i = 0; i < back.n_samples(); ++i)
+        for (Eigen::Index j = 0; j < back.n_tendons(); ++j) {
+          EXPECT_GE(back.tension(j, i), back.tension_min[j]) << "trial " << trial;
+          EXPECT_LE(back.tension(j, i), back.tension_max[j]) << "trial " << trial;
+        }
+      EXPECT_TRUE(back.tip_position.allFinite());
+    } catch (const FileError&) {
+    }
+  }
+  EXPECT_GT(loaded, 0) << "no damaged file loaded: the check above checked nothing";
+}
+
+// Issue 14, finding 5, for model files: the training report's numbers lie in the ranges the format declares.
+TEST_F(Files, ModelReportValuesOutsideTheirRangesAreRefused) {
+  const std::string bytes = serialize_model(small_model(ModelKind::forward1));
+  auto damaged = [&](auto&& damage) {
+    pb::ModelFile f;
+    f.ParseFromString(bytes);
+    damage(f);
+    write(path("bad.pb"), f.SerializeAsString());
+    return error_of([&] { load_model_file(path("bad.pb")); });
+  };
+  const std::string p = path("bad.pb");
+  EXPECT_EQ(damaged([](pb::ModelFile& f) { f.mutable_report()->set_train_mse(-1.64); }),
+            p + ": report.train_mse = -1.64: must be finite and >= 0 (or NaN: an empty subset)");
+  EXPECT_EQ(damaged([](pb::ModelFile& f) { f.mutable_report()->set_seconds(std::nan("")); }),
+            p + ": report.seconds = nan: must be finite and >= 0");
+  pb::ModelFile good;
+  good.ParseFromString(bytes);
+  const auto epochs = good.report().epochs();
+  EXPECT_EQ(damaged([](pb::ModelFile& f) { f.mutable_report()->set_best_epoch(f.report().epochs() + 1); }),
+            p + ": report.best_epoch = " + std::to_string(epochs + 1) + ": exceeds report.epochs = " + std::to_string(epochs));
+  EXPECT_EQ(damaged([](pb::ModelFile& f) { f.mutable_report()->mutable_history(0)->set_mu(-1e-3); }),
+            p + ": report.history[0].mu = -0.001: must be finite and >= 0");
+  EXPECT_EQ(damaged([](pb::ModelFile&) {}), "(no error)");
 }
 
 TEST_F(Files, ModelRoundTripKeepsEverything) {

@@ -1,10 +1,14 @@
 #include "orchestrate/scenario.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
+#include "learn/dataset.hpp"
+#include "learn/model_file.hpp"
+#include "learn/training.hpp"
 #include "orchestrate/run.hpp"
 #include "temp_dir.hpp"
 
@@ -141,6 +145,68 @@ TEST_F(ScenarioTest, TrainedModelsStandInForTheTrainPhase) {
   EXPECT_EQ(lines.find("t physics"), std::string::npos) << lines;  // the TRAIN phase does not run
   EXPECT_NE(lines.find("--model " + (dir.path / "m" / "inverse.pb").string()), std::string::npos) << lines;  // the builtin law: paper
   EXPECT_NE(lines.find("--workspace " + (dir.path / "m" / "dataset.pb").string()), std::string::npos) << lines;
+}
+
+// Issue 14, finding 7: a latency that is not a whole number of macro steps is refused, as a period is.
+TEST_F(ScenarioTest, ALatencyMustBeAWholeNumberOfMacroSteps) {
+  const std::string head = R"(robot_model: "arm.pbtxt" results_dir: "o" )";
+  EXPECT_EQ(error_of(head + R"(phases { name: "a" kind: TRAIN processes { sensing { latency_s: 0.025 } } })"),
+            "s.pbtxt: phases[0].processes.sensing.latency_s = 0.025: must be a whole multiple of time.macro_step_s = "
+            "0.01 s (a delay takes effect at a macro-step boundary: this one would act as 0.03 s)");
+  EXPECT_EQ(error_of(head + R"(phases { name: "a" kind: TRAIN processes { sensing { latency_s: 0.02 } } })"), "");
+  EXPECT_EQ(error_of(head + R"(time { macro_step_s: 0.005 }
+                               phases { name: "a" kind: TRAIN processes { sensing { latency_s: 0.025 } } })"), "");
+  EXPECT_NE(error_of(head + R"(phases { name: "a" kind: TRAIN processes { trainer { latency_s: 0.001 } } })")
+                .find("trainer.latency_s = 0.001: must be a whole multiple"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + R"(phases { name: "t" kind: TRAIN }
+                               phases { name: "p" kind: TRACK processes { controller { latency_s: 0.015 } } })")
+                .find("phases[1].processes.controller.latency_s = 0.015: must be a whole multiple"),
+            std::string::npos);
+}
+
+// A small trained model file at sample period T (the validation reads only its period).
+std::string model_file(const TempDir& dir, const std::string& name, double T, learn::ModelKind kind) {
+  learn::DatasetBuilder b(T, Eigen::VectorXd::Zero(3), Eigen::VectorXd::Constant(3, 3.0), "scenario test");
+  for (int i = 0; i < 40; ++i)
+    b.add(Eigen::Vector3d(std::fmod(0.7 * i, 3.0), std::fmod(1.3 * i, 3.0), std::fmod(2.1 * i, 3.0)),
+          Eigen::Vector3d(0.01 * std::sin(0.3 * i), 0.01 * std::cos(0.2 * i), 0.001 * i));
+  learn::TrainOptions o;
+  o.kind = kind;
+  o.hidden = 2;
+  o.lm.epochs = 1;
+  const std::string path = dir / name;
+  learn::save_model_file(learn::train_model(b.finish(), std::string(64, '0'), o), path);
+  return path;
+}
+
+// Issue 14, finding 6: a controller rate other than the models' sample period is refused before anything runs
+// (it used to be refused by the controller, after the training phase had run).
+TEST_F(ScenarioTest, AControllerRateOtherThanTheModelsPeriodIsRefusedBeforeTheRun) {
+  const std::string head = R"(robot_model: "arm.pbtxt" results_dir: "o" )";
+  // from an earlier TRAIN phase: the trainer samples at its rate
+  EXPECT_EQ(error_of(head + R"(phases { name: "t" kind: TRAIN processes { trainer { rate_hz: 100 } } }
+                               phases { name: "p" kind: TRACK processes { controller { rate_hz: 50 } } })"),
+            "s.pbtxt: phases[1].processes.controller.rate_hz = 50: the inverse model is trained at the sample period "
+            "0.01 s (phases[0].processes.trainer.rate_hz = 100 Hz); a learned model only predicts one step of the "
+            "period it was trained at, so the controller must run at 100 Hz");
+  EXPECT_EQ(error_of(head + R"(defaults { trainer { rate_hz: 50 } controller { rate_hz: 50 } }
+                               phases { name: "t" kind: TRAIN } phases { name: "p" kind: TRACK })"), "");
+  // from a model file
+  const std::string f2 = model_file(dir, "f2.pb", 0.01, learn::ModelKind::forward2);
+  const std::string e = error_of(head + R"(phases { name: "p" kind: TRACK processes { controller { law: "mpc"
+                               rate_hz: 50 model_file: "f2.pb" } planner { workspace_file: "arm.pbtxt" } } })");
+  EXPECT_NE(e.find("controller.rate_hz = 50: the forward2 model is trained at the sample period 0.01 s "
+                   "(phases[0].processes.controller.model_file \"" + f2 + "\")"), std::string::npos) << e;
+  // from models_dir (TRAIN phases skipped)
+  for (const char* f : {"dataset.pb", "forward1.pb", "forward2.pb", "inverse2.pb"}) dir.file(std::string("m/") + f, "x");
+  const std::string inv = model_file(dir, "m/inverse.pb", 0.02, learn::ModelKind::inverse);
+  const std::string m = error_of(head + R"(models_dir: "m" phases { name: "t" kind: TRAIN }
+                                           phases { name: "p" kind: TRACK })");
+  EXPECT_NE(m.find("controller.rate_hz = 100: the inverse model is trained at the sample period 0.02 s (models_dir \"" +
+                   inv + "\")"), std::string::npos) << m;
+  EXPECT_EQ(error_of(head + R"(models_dir: "m" defaults { controller { rate_hz: 50 } }
+                               phases { name: "t" kind: TRAIN } phases { name: "p" kind: TRACK })"), "");
 }
 
 TEST_F(ScenarioTest, SyntaxErrorsNameTheLine) {

@@ -190,5 +190,92 @@ TEST_F(Offline, RejectsABadInitialStateWithoutLeavingAFile) {
   expect_rejected(o, "--statics: takes no --initial");
 }
 
+// Issue 14, finding 6: an --out that names an input would destroy it; refused before anything is written.
+TEST_F(Offline, AnOutputThatNamesAnInputIsRefusedAndTheInputKept) {
+  std::ifstream shipped(test::config_path("octopus-1section.pbtxt"));
+  std::stringstream model_text;
+  model_text << shipped.rdbuf();
+  const auto refused = [&](const OfflineOptions& o, const std::string& needle) {
+    try {
+      run_offline(o);
+      ADD_FAILURE() << "accepted --out = " << o.out_path;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(o.out_path + ".partial"));
+  };
+  OfflineOptions o = options();
+  o.model_path = write("model.pbtxt", model_text.str());
+  o.out_path = o.model_path;
+  refused(o, "--out = " + o.model_path + ": is the same file as --model = " + o.model_path);
+  o.out_path = path("./model.pbtxt");  // another spelling of the same file
+  refused(o, "is the same file as --model");
+  std::ifstream again(o.model_path);
+  std::stringstream kept;
+  kept << again.rdbuf();
+  EXPECT_EQ(kept.str(), model_text.str());
+  o.inputs_path = write("in.csv", "t,T0,T1,T2\n0,1,0,0\n");
+  o.out_path = *o.inputs_path;
+  refused(o, "is the same file as --inputs");
+  EXPECT_EQ(lines(*o.inputs_path).size(), 2u);
+  o.inputs_path.reset();
+  o.initial = write("start.csv", "q0,q1,q2,q3,q4,q5\n0,0,0,0,0,0\n");
+  o.out_path = o.initial;
+  refused(o, "is the same file as --initial");
+}
+
+// Issue 14, finding 7: --dt-out below the time resolution, or a run of more rows than a file should hold.
+TEST_F(Offline, AnOutputPeriodBelowTheResolutionOrTooManyRowsIsRefused) {
+  OfflineOptions o = options();
+  o.dt_out = 1e-300;
+  expect_rejected(o, "--dt-out = 1e-300: must be >= 1e-09 s (the time resolution)");
+  o.dt_out = 1e-9;
+  expect_rejected(o, "--dt-out = 1e-09: --duration 0.2 s would give 2e+08 rows, more than 10000000");
+  o.dt_out = 0.01;
+  o.duration = 1e300;
+  expect_rejected(o, "more than 10000000");
+}
+
+// Issue 14, finding 7: the first-order model needs D > 0; a section without viscosity is refused with the cause.
+TEST_F(Offline, TheFirstOrderModelNamesAMissingViscosity) {
+  OfflineOptions o = options();
+  o.model_path = write("inviscid.pbtxt", test::one_section(0.098, 0.0138, 1, "", test::kThreeTendons, 0.0));
+  o.dynamics = Dynamics::first_order;
+  expect_rejected(o, "sections[0].material.shear_viscosity = 0: the first-order model (eq. 3, D q_dot - F_drag = f) "
+                     "needs D > 0");
+  o.dynamics = Dynamics::second_order;  // undamped second-order dynamics are valid (energy conservation tests)
+  EXPECT_EQ(run_offline(o).rows, 21);
+}
+
+// Issue 14, finding 3: rows whose strain leaves the model's domain are counted and located.
+TEST_F(Offline, RowsOutsideTheStrainDomainAreCounted) {
+  OfflineOptions o = options();
+  o.duration = 0.3;
+  EXPECT_EQ(run_offline(o).rows_outside_domain, 0);
+  // start bent so far toward T0 that its side is at stretch 1 - 70 * 0.009 = 0.37
+  o.initial = write("bent.csv", "q0,q1,q2,q3,q4,q5\n0,0,70,0,0,0\n");
+  const OfflineSummary s = run_offline(o);
+  EXPECT_GE(s.rows_outside_domain, 1);
+  EXPECT_LT(s.rows_outside_domain, s.rows);  // it relaxes back into the domain
+  EXPECT_NE(s.first_outside.find("t = 0 s: the path of tendon T0 in piece 0 (section 0) is at stretch 0.37"),
+            std::string::npos) << s.first_outside;
+  EXPECT_NE(to_json(s).find("\"rows_outside_domain\":\"" + std::to_string(s.rows_outside_domain) + "\""),
+            std::string::npos) << to_json(s);
+}
+
+// Issue 14, finding 7: bytes of a binary file quoted in an error are escaped, never echoed raw.
+TEST_F(Offline, BinaryContentInAnErrorIsEscaped) {
+  OfflineOptions o = options();
+  o.inputs_path = write("binary.csv", std::string("\x1b[31m\x01\xff\x00zz,T0\n", 14));
+  try {
+    run_offline(o);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("\\x1b[31m\\x01\\xff\\x00zz"), std::string::npos) << what;
+    for (const char c : what) EXPECT_FALSE(static_cast<unsigned char>(c) < 0x20) << "a control byte in: " << what;
+  }
+}
+
 }  // namespace
 }  // namespace softloop::sim
