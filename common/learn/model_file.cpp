@@ -78,9 +78,9 @@ void check_names(const std::string& what, const std::string& field,
            a_model(kind) + " has '" + want[i] + "' there");
 }
 
-// The training report's numbers lie in the ranges the format declares (idl/learn.proto): errors >= 0 (NaN:
-// an empty subset), mu, gradient and seconds finite and >= 0, best_epoch <= epochs, at most one history record
-// per epoch.
+// The training report's numbers lie in the ranges the format declares (idl/learn.proto): errors and gradients
+// >= 0 (NaN: an empty subset, or the record before the first epoch), mu and seconds finite and >= 0,
+// best_epoch <= epochs, at most one history record per epoch.
 void check_report(const std::string& what, const pb::TrainingReport& r) {
   const auto non_negative = [&](const std::string& field, double v) {
     if (!(std::isfinite(v) && v >= 0.0)) fail(what, field, app::number(v), "must be finite and >= 0");
@@ -111,7 +111,7 @@ void check_report(const std::string& what, const pb::TrainingReport& r) {
     error(at + ".train_mse", e.train_mse());
     error(at + ".validation_mse", e.validation_mse());
     error(at + ".test_mse", e.test_mse());
-    non_negative(at + ".gradient", e.gradient());
+    error(at + ".gradient", e.gradient());
   }
 }
 

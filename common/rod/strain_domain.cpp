@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 namespace softloop::rod {
 
@@ -46,60 +47,116 @@ std::string describe(const RodModel& model, const Stretch& s) {
   const Piece& piece = model.pieces.at(static_cast<std::size_t>(s.piece));
   return path_name(tendons, s.tendon) + " in piece " + std::to_string(s.piece) + " (section " +
          std::to_string(piece.section) + ") is at stretch " + app::number(s.lambda) +
-         (in_domain(s) ? ", within" : ", below") + " the model's minimum " + app::number(kMinStretch);
+         (in_domain(s) ? ", at or above" : ", below") + " the model's minimum " + app::number(kMinStretch);
 }
 
-std::optional<RangeViolation> check_tension_range(const std::vector<Section>& sections, const std::vector<Tendon>& tendons) {
-  const std::size_t n = tendons.size();
+namespace {
+
+// One place the range is checked at: a section, one of its radii, one path (-1: the centre line), with
+// c_i(r) = 1/(E A) + d_iz r_z / (E J) + d_iy r_y / (E J) for every tendon i through the section (0 otherwise).
+struct Point {
+  std::size_t section = 0;
+  double radius = 0.0;  // [m]
+  int path = -1;
+  std::vector<double> c;  // [1/N]
+};
+
+std::vector<Point> points(const std::vector<Section>& sections, const std::vector<Tendon>& tendons) {
+  std::vector<Point> out;
   for (std::size_t s = 0; s < sections.size(); ++s) {
-    const Section& sec = sections[s];
     std::vector<std::size_t> through;  // the tendons running through section s
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t i = 0; i < tendons.size(); ++i)
       if (tendons[i].sections > static_cast<int>(s)) through.push_back(i);
     if (through.empty()) continue;
-    for (const double R : {sec.radius_base, sec.radius_tip}) {
-      const Vector6 Sigma = stiffness_diagonal(sec.material, R);
-      // the paths: the centre line (-1) and every tendon through the section
+    for (const double R : {sections[s].radius_base, sections[s].radius_tip}) {
+      const Vector6 Sigma = stiffness_diagonal(sections[s].material, R);
       std::vector<int> paths{-1};
       for (std::size_t k : through) paths.push_back(static_cast<int>(k));
       for (const int k : paths) {
         const Eigen::Vector3d r = k < 0 ? Eigen::Vector3d::Zero() : tendons[static_cast<std::size_t>(k)].d;
-        // lambda(r) = 1 - sum_i T_i c_i(r),  c_i(r) = 1/(E A) + d_iz r_z / (E J) + d_iy r_y / (E J)
-        std::vector<double> c(n, 0.0), T(n, 0.0);
-        double lambda = 1.0;
+        Point p{s, R, k, std::vector<double>(tendons.size(), 0.0)};
         for (std::size_t i : through) {
           const Eigen::Vector3d& d = tendons[i].d;
-          c[i] = 1.0 / Sigma(lie::kLinear) + d.z() * r.z() / Sigma(lie::kAngular + 1) + d.y() * r.y() / Sigma(lie::kAngular + 2);
-          T[i] = c[i] > 0.0 ? tendons[i].tension_max : tendons[i].tension_min;  // the worst corner of the box
-          lambda -= T[i] * c[i];
+          p.c[i] = 1.0 / Sigma(lie::kLinear) + d.z() * r.z() / Sigma(lie::kAngular + 1) +
+                   d.y() * r.y() / Sigma(lie::kAngular + 2);
         }
-        if (lambda >= kMinStretch) continue;
-        // the largest contributor, and the tension_max it may have with the others at this corner
-        std::size_t worst = through.front();
-        for (std::size_t i : through)
-          if (T[i] * c[i] > T[worst] * c[worst]) worst = i;
-        const double others = 1.0 - lambda - T[worst] * c[worst];
-        const double allowed = (1.0 - kMinStretch - others) / c[worst];
-        std::ostringstream why;
-        why << "outside the model's domain: in the static arc of section " << s << " (radius " << app::number(R)
-            << " m, no gravity), the tensions (";
-        for (std::size_t i : through) why << (i == through.front() ? "" : ", ") << tendons[i].name;
-        why << ") = (";
-        for (std::size_t i : through) why << (i == through.front() ? "" : ", ") << app::number(T[i]);
-        why << ") N compress " << path_name(tendons, k) << " to stretch " << app::number(lambda) << " (below "
-            << app::number(kMinStretch) << ": that side of the arm is squeezed to "
-            << (lambda > 0 ? "a fraction" : "nothing") << " of its length and the tendon force stops bending it); ";
-        if (allowed >= tendons[worst].tension_min)
-          why << "with the other tendons at these tensions, " << tendons[worst].name << " may reach at most "
-              << app::number(allowed) << " N";
-        else
-          why << "with the other tendons at these tensions no tension of " << tendons[worst].name << " is inside it";
-        return RangeViolation{"tendons[" + std::to_string(worst) + "].tension_max", app::number(tendons[worst].tension_max),
-                              why.str()};
+        out.push_back(std::move(p));
       }
     }
   }
-  return std::nullopt;
+  return out;
+}
+
+// The worst corner of the tension box for a point: T_i = tension_max where c_i > 0, tension_min elsewhere.
+std::vector<double> worst_corner(const Point& p, const std::vector<Tendon>& tendons) {
+  std::vector<double> T(tendons.size());
+  for (std::size_t i = 0; i < tendons.size(); ++i) T[i] = p.c[i] > 0.0 ? tendons[i].tension_max : tendons[i].tension_min;
+  return T;
+}
+
+double lambda_at(const Point& p, const std::vector<double>& T) {
+  double lambda = 1.0;  // lambda(r) = 1 - sum_i T_i c_i(r)
+  for (std::size_t i = 0; i < T.size(); ++i) lambda -= T[i] * p.c[i];
+  return lambda;
+}
+
+}  // namespace
+
+std::optional<RangeViolation> check_tension_range(const std::vector<Section>& sections, const std::vector<Tendon>& tendons) {
+  const std::vector<Point> all = points(sections, tendons);
+  // the most compressed line over every point at its worst corner
+  const Point* worst_point = nullptr;
+  double worst_lambda = kMinStretch;
+  for (const Point& p : all) {
+    const double lambda = lambda_at(p, worst_corner(p, tendons));
+    if (lambda < worst_lambda) {
+      worst_lambda = lambda;
+      worst_point = &p;
+    }
+  }
+  if (!worst_point) return std::nullopt;
+  const Point& p = *worst_point;
+  const std::vector<double> T = worst_corner(p, tendons);
+  std::size_t w = 0;  // the tendon that contributes most there
+  for (std::size_t i = 0; i < tendons.size(); ++i)
+    if (T[i] * p.c[i] > T[w] * p.c[w]) w = i;
+  // The largest tension_max of tendon w that keeps every point in the domain, with the other tendons at `others`
+  // (each point's worst corner, or every other tendon at tension_min).
+  const auto bound = [&](bool at_corner) {
+    double b = std::numeric_limits<double>::infinity();
+    for (const Point& q : all) {
+      if (!(q.c[w] > 0.0)) continue;
+      const std::vector<double> corner = worst_corner(q, tendons);
+      double others = 0.0;
+      for (std::size_t j = 0; j < tendons.size(); ++j)
+        if (j != w) others += (at_corner ? corner[j] : tendons[j].tension_min) * q.c[j];
+      b = std::min(b, (1.0 - kMinStretch - others) / q.c[w]);
+    }
+    return b;
+  };
+  const double with_others = bound(true), alone = bound(false);
+  std::ostringstream why;
+  why << "outside the model's domain: in the static arc of section " << p.section << " (radius " << app::number(p.radius)
+      << " m, no gravity) the tensions (";
+  bool first = true;
+  for (std::size_t i = 0; i < tendons.size(); ++i)
+    if (p.c[i] != 0.0) why << (std::exchange(first, false) ? "" : ", ") << tendons[i].name;
+  why << ") = (";
+  first = true;
+  for (std::size_t i = 0; i < tendons.size(); ++i)
+    if (p.c[i] != 0.0) why << (std::exchange(first, false) ? "" : ", ") << app::number(T[i]);
+  why << ") N compress " << path_name(tendons, p.path) << " to stretch " << app::number(worst_lambda)
+      << ", below the minimum " << app::number(kMinStretch) << " (no line the model follows may shrink below half its "
+      << "length; at stretch 0 a tendon's force stops bending the arm); ";
+  const std::string& name = tendons[w].name;
+  if (with_others >= tendons[w].tension_min)
+    why << "with the other tendons' ranges as they are, " << name << " may reach at most " << app::number(with_others) << " N";
+  else if (alone >= tendons[w].tension_min)
+    why << "the other tendons' ranges alone leave the domain; " << name
+        << " alone (the others at tension_min) may reach at most " << app::number(alone) << " N";
+  else
+    why << "no tension of " << name << " stays inside it";
+  return RangeViolation{"tendons[" + std::to_string(w) + "].tension_max", app::number(tendons[w].tension_max), why.str()};
 }
 
 }  // namespace softloop::rod

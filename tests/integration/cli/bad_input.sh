@@ -48,7 +48,7 @@ case $case in
     sed 's/tension_max: 3/tension_max: 50/' "$model" >"$dir/fifty.pbtxt"
     "$bin/softloop-physics" --model "$dir/fifty.pbtxt" --domain $domain --duration 0.1 >"$dir/fifty.log" 2>&1 \
       && fail "tension_max 50 was accepted"
-    grep -q "fifty.pbtxt: tendons\[0\].tension_max = 50: outside the model's domain" "$dir/fifty.log" \
+    grep -q "fifty.pbtxt: tendons\[1\].tension_max = 50: outside the model's domain" "$dir/fifty.log" \
       || fail "the refusal does not name file, field and value: $(cat "$dir/fifty.log")"
     ;;
   *) fail "unknown case" ;;

@@ -2,6 +2,7 @@
 // messages naming the file and the field.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -122,11 +123,11 @@ TEST_F(Files, DatasetValuesOutsideTheRangesTheFileDeclaresAreRefused) {
   EXPECT_NE(error_of([&] { serialize_dataset(high); }).find("tension[179] (sample 59, tendon 2) = 2.5: outside"),
             std::string::npos);
 
-  // 10 bytes flipped at random positions, 300 times: whatever still loads holds only values in its ranges
+  // one bit flipped in each of 10 random bytes, 300 times: whatever still loads holds only values in its ranges
   const std::string good = serialize_dataset(d);
   std::uint64_t x = 88172645463325252ull;  // xorshift64
   const auto next = [&] { x ^= x << 13; x ^= x >> 7; x ^= x << 17; return x; };
-  int loaded = 0;
+  int loaded = 0, out_of_range = 0;  // out_of_range: refused only by the range check (they loaded before it)
   for (int trial = 0; trial < 300; ++trial) {
     std::string b = good;
     for (int k = 0; k < 10; ++k) b[next() % b.size()] ^= static_cast<char>(1u << (next() % 8));
@@ -139,10 +140,14 @@ TEST_F(Files, DatasetValuesOutsideTheRangesTheFileDeclaresAreRefused) {
           EXPECT_LE(back.tension(j, i), back.tension_max[j]) << "trial " << trial;
         }
       EXPECT_TRUE(back.tip_position.allFinite());
-    } catch (const FileError&) {
+    } catch (const FileError& e) {
+      if (std::string(e.what()).find("outside the declared range") != std::string::npos) ++out_of_range;
     }
   }
   EXPECT_GT(loaded, 0) << "no damaged file loaded: the check above checked nothing";
+  EXPECT_GT(out_of_range, 0) << "no damaged file was refused for its range";
+  std::printf("300 datasets with 10 flipped bits: %d load (every value in range), %d refused for a tension outside "
+              "the declared range\n", loaded, out_of_range);
 }
 
 // Issue 14, finding 5, for model files: the training report's numbers lie in the ranges the format declares.
