@@ -21,7 +21,7 @@ TEST(Commands, EveryProcessGetsItsOwnOptions) {
   const auto s = parse_scenario(R"(
     name: "t" robot_model: "arm.pbtxt" seed: 9 results_dir: "out"
     defaults { sensing { noise_sigma_m: 0.002 latency_s: 0.03 } planner { snap: true } }
-    phases { name: "training" kind: TRAIN processes { trainer { babble_duration_s: 20 epochs: 5 } } }
+    phases { name: "training" kind: TRAIN processes { trainer { babble_duration_s: 20 epochs: 5 rate_hz: 50 } } }
     phases { name: "delayed" kind: TRACK processes { controller { start_delay_s: 0.2 rate_hz: 50 latency_s: 0.01 }
              physics { launch { extra_args: ["--verbose"] } } } })",
                                 "s", dir.path.string());
