@@ -71,7 +71,8 @@ int main(int argc, char** argv) {
   try {
     app::init_logging("physics", log_level);
     app::install_stop_handlers();
-    app::refuse_output_over_input({"--out", out_path}, {{"--model", model_path}, {"--initial", initial}});
+    for (const app::NamedPath& out : {app::NamedPath{"--out", out_path}, app::NamedPath{"--report", report_path}})
+      app::refuse_output_over_input(out, {{"--model", model_path}, {"--initial", initial}});
     const auto model = rod::load_model(model_path);
     if (rel_tol) solver.rel_tol = *rel_tol;
     if (abs_tol) solver.abs_tol = *abs_tol;

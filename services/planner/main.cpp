@@ -50,7 +50,9 @@ int main(int argc, char** argv) {
     app::install_stop_handlers();
     o.paths.paths = paths;
     o.latency_ns = cosim::from_seconds(latency_s, "--latency");
-    app::refuse_output_over_input({"--tracking-csv", csv_path}, {{"--workspace", workspace_file}});
+    for (const app::NamedPath& out : {app::NamedPath{"--tracking-csv", csv_path}, app::NamedPath{"--report", report_path},
+                                      app::NamedPath{"--progress", progress_path}})
+      app::refuse_output_over_input(out, {{"--workspace", workspace_file}});
     const learn::Dataset data = learn::load_dataset(workspace_file);
     std::vector<Eigen::Vector3d> points(static_cast<std::size_t>(data.n_samples()));
     for (Eigen::Index i = 0; i < data.n_samples(); ++i) points[static_cast<std::size_t>(i)] = data.tip_position.col(i);

@@ -7,6 +7,7 @@
 
 #include "app/logging.hpp"
 #include "app/report.hpp"
+#include "app/same_file.hpp"
 #include "app/shutdown.hpp"
 #include "control/trainer_node.hpp"
 #include "cosim/participant.hpp"
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
     app::init_logging("trainer", log_level);
     app::install_stop_handlers();
     o.latency_ns = cosim::from_seconds(latency_s, "--latency");
+    for (const app::NamedPath& out : {app::NamedPath{"--report", report_path}, app::NamedPath{"--progress", progress_path}})
+      app::refuse_output_over_input(out, {{"--robot-model", robot_model}});
     const auto rod = rod::load_model(robot_model);
     for (const auto kind : {learn::ModelKind::forward1, learn::ModelKind::forward2})
       learn::check_hidden(kind, rod->n_tendons(), o.hidden_forward, "--hidden-forward");
