@@ -1,6 +1,7 @@
 #include "cosim/clock_master.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <stdexcept>
 #include <tuple>
@@ -30,10 +31,12 @@ ClockMaster::ClockMaster(std::unique_ptr<Transport> transport, MasterOptions opt
                                 " s: must be >= 0 (0 runs until stopped)");
   }
   RateGrid::from_hz(options_.state_rate_hz, "state rate");
-  if (options_.real_time_factor && !(*options_.real_time_factor > 0.0)) {
+  if (options_.real_time_factor &&
+      !(std::isfinite(*options_.real_time_factor) && *options_.real_time_factor >= kMinRealTimeFactor)) {
     throw std::invalid_argument("real-time factor = " + std::to_string(*options_.real_time_factor) +
-                                ": must be positive");
+                                ": must be a finite number >= " + std::to_string(kMinRealTimeFactor));
   }
+  if (options_.relax_after.count() < 0) throw std::invalid_argument("relax after: must be >= 0");
   if (options_.participants.size() > kMaxParticipants) {
     throw std::invalid_argument("participants: " + std::to_string(options_.participants.size()) +
                                 " named, at most " + std::to_string(kMaxParticipants));
@@ -46,6 +49,13 @@ ClockMaster::ClockMaster(std::unique_ptr<Transport> transport, MasterOptions opt
     }
   }
   if (options_.timeout.count() <= 0) throw std::invalid_argument("timeout: must be positive");
+  identity_ = new_identity();
+  created_ = steady_clock::now();
+  Status self;
+  self.robot_id = options_.robot_id;
+  self.participant = options_.name;
+  stamp(self, identity_);
+  inbox_.peers.set_self(self);
   transport_->advertise(Topic::robot_state);
   transport_->advertise(Topic::clock);
   transport_->advertise(Topic::status);
@@ -77,6 +87,10 @@ void ClockMaster::publish_status(ParticipantState state, const std::string& mess
   s.deadline_misses = counters_.deadline_misses;
   s.solver_failures = counters_.solver_failures;
   s.message = message.substr(0, 255);
+  stamp(s, identity_);
+  counters_.dds_deadline_missed = transport_->deadline_misses();
+  s.dds_deadline_missed = counters_.dds_deadline_missed;
+  s.peers_lost = counters_.peers_lost;
   try {
     transport_->publish(Message(std::move(s)));
   } catch (const std::exception& e) {
@@ -89,6 +103,10 @@ RunResult ClockMaster::fail(std::string message) {
   transport_->flush(std::chrono::milliseconds(500));
   return {RunOutcome::failed, std::move(message), counters_.steps};
 }
+
+// Another physics of this robot was there first: leave without a word on the wire (a Status failed under the
+// shared key would end the other's run).
+RunResult ClockMaster::refuse(std::string message) { return {RunOutcome::failed, std::move(message), counters_.steps}; }
 
 RunResult ClockMaster::stop(std::uint64_t step) {
   std::string message = "stopped at step " + std::to_string(step);
@@ -106,6 +124,7 @@ std::optional<std::string> ClockMaster::roster_failure() const {
         s.state == ParticipantState::finished) {
       return q.name + " " + std::string(state_name(s.state)) + (s.message.empty() ? "" : ": " + s.message);
     }
+    if (auto why = inbox_.peers.down_reason(q.name)) return *why;
   }
   return std::nullopt;
 }
@@ -169,15 +188,22 @@ void ClockMaster::apply_commands(Plant& plant, SimTime t) {
       }
     }
   }
-  if (changed) plant.set_tensions(applied_);
+  if (changed) {
+    plant.set_tensions(applied_);
+    last_command_ = steady_clock::now();
+    relaxed_ = false;
+  }
 }
 
 // Every expected participant announced itself: Status of each => roster_ (sorted by stage, then name).
 std::optional<RunResult> ClockMaster::await_roster(const std::function<bool()>& stop_requested) {
   publish_status(run_state_, "");
   std::vector<std::string> missing;
-  std::optional<std::string> failure;
+  std::optional<std::string> failure, refusal;
+  const auto discovered = created_ + transport_->discovery_time();
   const auto all_present = [&] {
+    refusal = inbox_.peers.refusal();
+    if (refusal) return true;
     missing.clear();
     for (const auto& n : options_.participants) {
       const auto it = inbox_.statuses.find(n);
@@ -188,7 +214,7 @@ std::optional<RunResult> ClockMaster::await_roster(const std::function<bool()>& 
         return true;
       }
     }
-    return missing.empty();
+    return missing.empty() && steady_clock::now() >= discovered;
   };
   switch (wait_on(inbox_, all_present, steady_clock::now() + options_.timeout, options_.heartbeat,
                   [this] { publish_status(run_state_, ""); }, stop_requested)) {
@@ -201,6 +227,7 @@ std::optional<RunResult> ClockMaster::await_roster(const std::function<bool()>& 
     }
     case WaitEnd::ready: break;
   }
+  if (refusal) return refuse(*refusal);
   if (failure) return fail("stopping because " + *failure);
   {
     std::lock_guard lock(inbox_.mutex);
@@ -228,6 +255,7 @@ Clock ClockMaster::publish_clock(std::uint64_t k, SimTime t) {
   clock.end_of_run = options_.duration_ns != 0 && t >= options_.duration_ns;
   clock.state_count = counters_.states;
   clock.roster = roster_;
+  clock.real_time_factor = lockstep_ ? 0.0 : *options_.real_time_factor;
   transport_->publish(Message(clock));
   return clock;
 }
@@ -313,7 +341,7 @@ std::optional<RunResult> ClockMaster::integrate(Plant& plant, SimTime t, SimTime
       publish_status(ParticipantState::running, why + "; reset to rest");
     }
     if (piece_end == s) {
-      if (pacer_) pacer_->wait_until(s);
+      if (pacer_) pacer_->wait_until(s, stop_requested_);
       if ((end == 0 || s < end) && result.status == SolverStatus::ok) publish_state(plant, s, {});
       ++next_state_;
     }
@@ -324,7 +352,7 @@ std::optional<RunResult> ClockMaster::integrate(Plant& plant, SimTime t, SimTime
 // Real time: wait for t_{k+1} on the wall clock (a late step counts as a deadline miss); a Status every second
 void ClockMaster::pace(SimTime t_next) {
   if (pacer_) {
-    const std::int64_t late = pacer_->wait_until(t_next);
+    const std::int64_t late = pacer_->wait_until(t_next, stop_requested_);
     if (static_cast<double>(late) > static_cast<double>(options_.step_ns) / pacer_->factor()) ++counters_.deadline_misses;
   }
   if (steady_clock::now() - last_beat_ > std::chrono::seconds(1)) {
@@ -333,7 +361,72 @@ void ClockMaster::pace(SimTime t_next) {
   }
 }
 
+// Peers that died, stopped, came back or are duplicated => log lines and counters; in real time, the held
+// tensions under on_command_loss. A physics that started before this one => refused.
+std::optional<RunResult> ClockMaster::watch_peers(Plant& plant) {
+  std::vector<PeerEvent> events;
+  std::optional<std::string> refusal;
+  {
+    std::lock_guard lock(inbox_.mutex);
+    events = inbox_.peers.take_events();
+    refusal = inbox_.peers.refusal();
+  }
+  if (refusal) return refuse(*refusal);
+  const auto now = steady_clock::now();
+  const std::string at = "at t = " + std::to_string(to_seconds(last_time_)) + " s";
+  for (const PeerEvent& e : events) {
+    const bool source = (e.status.outputs & mask_of(DataTopic::tendon_command)) != 0;
+    switch (e.kind) {
+      case PeerEvent::Kind::lost:
+      case PeerEvent::Kind::left:
+      case PeerEvent::Kind::ended: {
+        if (e.status.state == ParticipantState::finished) break;
+        ++counters_.peers_lost;
+        if (lockstep_ || !source) {
+          spdlog::warn("{} {}", describe(e), at);
+          break;
+        }
+        command_gaps_.emplace(e.name, e.when);
+        std::string held;
+        for (const double T : applied_) held += (held.empty() ? "" : ", ") + std::to_string(T).substr(0, 6);
+        spdlog::warn("{} {}: it published TendonCommands; {}", describe(e), at,
+                     options_.on_command_loss == CommandLossPolicy::hold
+                         ? "holding the tensions (" + held + ") N"
+                         : "holding (" + held + ") N, relaxing to the minimum after " +
+                               seconds_text(options_.relax_after) + " without a command");
+        break;
+      }
+      case PeerEvent::Kind::back:
+        ++counters_.peers_back;
+        spdlog::info("{} {}{}", describe(e), at,
+                     command_gaps_.erase(e.name) ? ": its commands are applied again" : "");
+        break;
+      case PeerEvent::Kind::duplicate:
+        spdlog::warn("{} {}: the later one refuses itself", describe(e), at);
+        break;
+    }
+  }
+  if (!lockstep_ && options_.on_command_loss == CommandLossPolicy::relax && !relaxed_ && !command_gaps_.empty()) {
+    auto since = now;
+    for (const auto& [name, t] : command_gaps_) since = std::min(since, t);
+    // relax_after without a command, counted from the loss (a command already on its way may still land after it)
+    since = std::max(since, last_command_);
+    if (now - since >= options_.relax_after) {
+      applied_ = range_.min;
+      plant.set_tensions(applied_);
+      relaxed_ = true;
+      ++counters_.relaxations;
+      std::string names;
+      for (const auto& [name, t] : command_gaps_) names += (names.empty() ? "" : ", ") + name;
+      spdlog::warn("no TendonCommand for {:.3f} s since {} went away {}: tensions relaxed to each tendon's minimum",
+                   std::chrono::duration<double>(now - since).count(), names, at);
+    }
+  }
+  return std::nullopt;
+}
+
 RunResult ClockMaster::run(Plant& plant, const std::function<bool()>& stop_requested) {
+  stop_requested_ = stop_requested;
   range_ = plant.tension_range();
   applied_ = range_.min;  // before any command: every tendon at its minimum tension
   plant.set_tensions(applied_);
@@ -345,7 +438,14 @@ RunResult ClockMaster::run(Plant& plant, const std::function<bool()>& stop_reque
   if (auto r = await_roster(stop_requested)) return *r;
 
   if (!lockstep_) {
-    pacer_.emplace(*options_.real_time_factor);
+    const double f = *options_.real_time_factor;
+    try {
+      transport_->set_deadline(Topic::clock, deadline_period(options_.step_ns, f));
+      transport_->set_deadline(Topic::robot_state, deadline_period(state_grid_->time_of(1) - state_grid_->time_of(0), f));
+    } catch (const std::exception& e) {
+      return fail(std::string("transport failure: ") + e.what());
+    }
+    pacer_.emplace(f);
     pacer_->start();
   }
   run_state_ = ParticipantState::running;
@@ -365,6 +465,7 @@ RunResult ClockMaster::run(Plant& plant, const std::function<bool()>& stop_reque
       if (lockstep_) {
         if (auto r = await_step(clock, stop_requested)) return *r;           // StepAcks, TendonCommands of step k
       }
+      if (auto r = watch_peers(plant)) return *r;                             // peers lost or back => policy
       apply_commands(plant, t);                                               // TendonCommands => held tensions
       const SimTime t_next = end == 0 ? t + h : std::min(t + h, end);
       if (auto r = integrate(plant, t, t_next)) return *r;                    // [t_k, t_{k+1}] => RobotStates

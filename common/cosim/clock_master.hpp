@@ -8,17 +8,24 @@
 // Call order: construct -> run() once -> destroy. run() never throws; it returns
 //   finished - t reached the duration; the end-of-run Clock and Status finished were published;
 //   stopped  - stop_requested() became true (the others then fail: the run is incomplete);
-//   failed   - a participant was missing, failed or timed out, or the solver failed under policy stop.
+//   failed   - a participant was missing, failed, lost or timed out (lockstep), the solver failed under policy
+//              stop, or another physics for the same robot started before this one (refused: this one then
+//              publishes nothing more, so the first run goes on undisturbed).
+// Real time: a participant that dies (its liveliness lease expires) or stops does not end the run: it is
+// logged and counted (peers_lost); if it published TendonCommands the held tensions follow on_command_loss;
+// a restarted process is logged (peers_back) and its commands are applied again.
 // Time: RobotStates are published at the instants of the state grid in [0, duration); a macro step is split
 // at those instants, so any state rate works with any h. Commands take effect at macro-step boundaries.
 
 #include <chrono>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "cosim/identity.hpp"
 #include "cosim/inbox.hpp"
 #include "cosim/loop_latency.hpp"
 #include "cosim/pacer.hpp"
@@ -31,6 +38,8 @@
 namespace softloop::cosim {
 
 enum class SolverFailurePolicy { stop, reset };
+// Real time, a command source lost: keep the last applied tensions, or relax them to each tendon's minimum.
+enum class CommandLossPolicy { hold, relax };
 
 struct MasterOptions {
   std::string robot_id = "arm0";
@@ -45,6 +54,10 @@ struct MasterOptions {
   std::chrono::milliseconds timeout{10'000};   // wall time without progress before the run fails
   std::chrono::milliseconds heartbeat{250};    // Status period while waiting
   std::function<void(const RobotState&)> on_state;  // called with every published state (recording)
+  // Real time: when a participant that publishes TendonCommand is lost or stops, hold the tensions, or relax
+  // them to each tendon's minimum once `relax_after` of wall time has passed without any command.
+  CommandLossPolicy on_command_loss = CommandLossPolicy::hold;
+  std::chrono::milliseconds relax_after{500};
 };
 
 struct MasterCounters {
@@ -54,7 +67,11 @@ struct MasterCounters {
   std::uint64_t commands_rejected = 0;  // [-]
   std::uint64_t commands_clamped = 0;   // [-]
   std::uint64_t solver_failures = 0;    // [-]
-  std::uint64_t deadline_misses = 0;    // [-] real time: steps begun more than h/factor late
+  std::uint64_t deadline_misses = 0;    // [-] real time: steps begun more than h/factor late (pacing)
+  std::uint64_t dds_deadline_missed = 0;  // [-] real time: DDS deadline misses of Clock and RobotState
+  std::uint64_t peers_lost = 0;         // [-] participants that died (liveliness lease) or stopped
+  std::uint64_t peers_back = 0;         // [-] participants that came back after that
+  std::uint64_t relaxations = 0;        // [-] times the tensions were relaxed under on_command_loss relax
   double wait_seconds = 0.0;            // [s] wall time spent waiting for acks and commands (lockstep)
   double plant_seconds = 0.0;           // [s] wall time spent in Plant::advance_to
   double loop_seconds = 0.0;            // [s] wall time from Clock(0) to the end-of-run Clock
@@ -82,6 +99,7 @@ class ClockMaster {
   void publish_state(Plant& plant, SimTime t, const PlantStep& step);
   void apply_commands(Plant& plant, SimTime t);
   RunResult fail(std::string message);
+  RunResult refuse(std::string message);
   RunResult stop(std::uint64_t step);
   std::optional<std::string> roster_failure() const;  // requires inbox_.mutex
 
@@ -92,6 +110,7 @@ class ClockMaster {
   std::optional<RunResult> await_step(const Clock& clock, const std::function<bool()>& stop_requested);
   std::optional<RunResult> integrate(Plant& plant, SimTime t, SimTime t_next);
   void pace(SimTime t_next);
+  std::optional<RunResult> watch_peers(Plant& plant);
 
   std::unique_ptr<Transport> transport_;
   MasterOptions options_;
@@ -114,6 +133,13 @@ class ClockMaster {
   std::int64_t next_state_ = 0;         // index of the next RobotState instant on state_grid_
   std::optional<Pacer> pacer_;          // real time only
   std::chrono::steady_clock::time_point loop_start_, last_beat_;
+  std::function<bool()> stop_requested_;
+  // who this process is; peers that left
+  Identity identity_;
+  std::chrono::steady_clock::time_point created_;
+  std::map<std::string, std::chrono::steady_clock::time_point> command_gaps_;  // lost command sources => since
+  std::chrono::steady_clock::time_point last_command_{};  // wall time a command last changed the tensions
+  bool relaxed_ = false;
 };
 
 }  // namespace softloop::cosim

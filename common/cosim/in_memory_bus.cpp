@@ -1,5 +1,6 @@
 #include "cosim/in_memory_bus.hpp"
 
+#include <algorithm>
 #include <array>
 #include <condition_variable>
 #include <deque>
@@ -18,20 +19,23 @@ struct InMemoryBus::Impl {
     std::array<bool, kTopicCount> advertised{};
     std::array<Transport::Handler, kTopicCount> handlers;
     std::deque<Message> outgoing;  // shuffle mode: published, not yet delivered
+    Transport::LostHandler lost_handler;
+    std::vector<Transport::PeerLost> announced;  // the participants it published a Status for
   };
 
   std::mutex mutex;  // guards everything below; handlers run with it held (they must not publish)
   std::condition_variable changed;
   std::vector<std::shared_ptr<Endpoint>> endpoints;
-  std::array<std::vector<Message>, kTopicCount> history;  // every sample ever published, for late joiners
+  // every sample ever published, with its publisher, for late joiners (a lost publisher's are forgotten)
+  std::array<std::vector<std::pair<const Endpoint*, Message>>, kTopicCount> history;
   std::optional<std::mt19937_64> shuffle;
   bool stopping = false;
   std::thread deliverer;
 
   // Requires `mutex`.
-  void deliver(const Message& m) {
+  void deliver(const Message& m, const Endpoint* from) {
     const auto topic = static_cast<std::size_t>(topic_of(m));
-    history[topic].push_back(m);
+    history[topic].emplace_back(from, m);
     for (const auto& ep : endpoints) {
       if (!ep->closed && ep->handlers[topic]) ep->handlers[topic](Message(m));
     }
@@ -54,7 +58,7 @@ struct InMemoryBus::Impl {
       const auto pause = std::chrono::microseconds((*shuffle)() % 40);
       Message m = std::move(from->outgoing.front());
       from->outgoing.pop_front();
-      deliver(m);
+      deliver(m, from);
       changed.notify_all();
       lock.unlock();
       std::this_thread::sleep_for(pause);
@@ -81,7 +85,7 @@ class InMemoryTransport final : public Transport {
     const auto i = static_cast<std::size_t>(topic);
     if (ep_->handlers[i]) throw std::logic_error(ep_->name + ": subscribed twice to " + std::string(topic_name(topic)));
     ep_->handlers[i] = std::move(handler);
-    for (const Message& m : bus_->history[i]) ep_->handlers[i](Message(m));
+    for (const auto& [from, m] : bus_->history[i]) ep_->handlers[i](Message(m));
   }
 
   void publish(const Message& message) override {
@@ -91,11 +95,20 @@ class InMemoryTransport final : public Transport {
       throw std::logic_error(ep_->name + ": publish on " + std::string(topic_name(topic_of(message))) +
                              " without advertise()");
     }
+    if (const auto* st = std::get_if<Status>(&message)) {
+      auto& a = ep_->announced;
+      const auto same = [&](const PeerLost& p) { return p.robot_id == st->robot_id && p.participant == st->participant; };
+      if (auto it = std::find_if(a.begin(), a.end(), same); it != a.end()) {
+        it->instance = st->instance;
+      } else {
+        a.push_back({st->robot_id, st->participant, st->instance, false});
+      }
+    }
     if (bus_->shuffle) {
       ep_->outgoing.push_back(message);
       bus_->changed.notify_all();
     } else {
-      bus_->deliver(message);
+      bus_->deliver(message, ep_.get());
     }
   }
 
@@ -104,12 +117,18 @@ class InMemoryTransport final : public Transport {
     return bus_->changed.wait_for(lock, timeout, [&] { return ep_->outgoing.empty(); });
   }
 
+  void on_peer_lost(LostHandler handler) override {
+    std::lock_guard lock(bus_->mutex);
+    ep_->lost_handler = std::move(handler);
+  }
+
   void close() override {
     std::unique_lock lock(bus_->mutex);
     if (ep_->closed) return;
     bus_->changed.wait_for(lock, std::chrono::seconds(5), [&] { return ep_->outgoing.empty(); });
     ep_->closed = true;
     for (auto& h : ep_->handlers) h = nullptr;
+    ep_->lost_handler = nullptr;
     std::erase(bus_->endpoints, ep_);
   }
 
@@ -134,6 +153,25 @@ InMemoryBus::~InMemoryBus() {
     impl_->changed.notify_all();
   }
   if (impl_->deliverer.joinable()) impl_->deliverer.join();
+}
+
+void InMemoryBus::lose(const std::string& name) {
+  std::lock_guard lock(impl_->mutex);
+  const auto it = std::find_if(impl_->endpoints.begin(), impl_->endpoints.end(),
+                               [&](const auto& ep) { return ep->name == name; });
+  if (it == impl_->endpoints.end()) throw std::logic_error("InMemoryBus::lose: no endpoint " + name);
+  const std::shared_ptr<Impl::Endpoint> gone = *it;
+  gone->closed = true;
+  gone->outgoing.clear();
+  for (auto& h : gone->handlers) h = nullptr;
+  gone->lost_handler = nullptr;
+  impl_->endpoints.erase(it);
+  for (auto& h : impl_->history) std::erase_if(h, [&](const auto& e) { return e.first == gone.get(); });
+  for (const auto& ep : impl_->endpoints) {
+    if (!ep->lost_handler) continue;
+    for (const auto& p : gone->announced) ep->lost_handler(p);
+  }
+  impl_->changed.notify_all();
 }
 
 std::unique_ptr<Transport> InMemoryBus::connect(const std::string& name) {

@@ -23,8 +23,12 @@ class InMemoryBus {
   InMemoryBus(const InMemoryBus&) = delete;
   InMemoryBus& operator=(const InMemoryBus&) = delete;
 
-  // A new endpoint; `name` only labels it in errors. The bus must outlive it.
+  // A new endpoint; `name` labels it in errors and names it for lose(). The bus must outlive it.
   std::unique_ptr<Transport> connect(const std::string& name);
+  // As if the process behind the endpoint `name` were killed: it is cut off (nothing it publishes is delivered
+  // any more, publish() throws) and every other endpoint's Transport::on_peer_lost handler learns of each
+  // participant it had published a Status for (left = false: a lease expired).
+  void lose(const std::string& name);
 
   struct Impl;
  private:

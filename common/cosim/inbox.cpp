@@ -3,6 +3,16 @@
 namespace softloop::cosim {
 
 void Inbox::attach(Transport& transport, std::span<const Topic> topics) {
+  transport.on_peer_lost([this](const Transport::PeerLost& p) {
+    if (p.robot_id != robot_id_) return;
+    bool wake = true;
+    {
+      std::lock_guard lock(mutex);
+      peers.on_lost(p, std::chrono::steady_clock::now());
+      wake = !awaited || awaited();
+    }
+    if (wake) arrived.notify_all();
+  });
   for (const Topic t : topics) {
     transport.subscribe(t, [this](Message&& m) { receive(std::move(m)); });
   }
@@ -28,7 +38,7 @@ void Inbox::receive(Message&& m) {
       }
       case Topic::status: {
         auto& s = std::get<Status>(m);
-        statuses[s.participant] = std::move(s);
+        if (peers.on_status(s, std::chrono::steady_clock::now())) statuses[s.participant] = std::move(s);
         break;
       }
       default: {

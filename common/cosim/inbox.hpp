@@ -16,6 +16,7 @@
 #include <string>
 
 #include "cosim/lockstep.hpp"
+#include "cosim/peers.hpp"
 #include "cosim/transport.hpp"
 
 namespace softloop::cosim {
@@ -24,7 +25,8 @@ class Inbox {
  public:
   explicit Inbox(std::string robot_id) : robot_id_(std::move(robot_id)) {}
 
-  // Routes `topics` of `transport` into this inbox. The inbox must outlive the transport's close().
+  // Routes `topics` of `transport` into this inbox, and the transport's liveliness events into `peers`. The
+  // inbox must outlive the transport's close().
   void attach(Transport& transport, std::span<const Topic> topics);
   // Handler body: keeps samples of this robot, ignores the others.
   void receive(Message&& m);
@@ -36,7 +38,8 @@ class Inbox {
   TopicCounts received{};                                  // [-] cumulative, per data topic
   std::optional<Clock> clock;                              // the newest Clock
   AckTable acks;                                           // the newest StepAck per participant
-  std::map<std::string, Status> statuses;                  // the newest Status per participant
+  std::map<std::string, Status> statuses;                  // the newest Status per participant (its current process)
+  Peers peers;                                             // who is alive, lost, back, duplicated
   // What the waiting thread waits for (set by wait_on while it waits): receive() wakes it only once this is
   // true, so a wait costs one wake-up however many samples arrive before it is over.
   std::function<bool()> awaited;

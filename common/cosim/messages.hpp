@@ -98,6 +98,7 @@ struct Clock {
   bool end_of_run = false;
   std::uint64_t state_count = 0;
   std::vector<RosterEntry> roster;
+  double real_time_factor = 0.0;       // [-] real time: simulated s per wall s; 0 in lockstep
 };
 
 struct StepAck {
@@ -123,6 +124,13 @@ struct Status {
   std::uint64_t deadline_misses = 0;
   std::uint64_t solver_failures = 0;
   std::string message;
+  // who sends it (cosim/identity.hpp)
+  std::string host;
+  std::uint32_t pid = 0;
+  std::uint64_t instance = 0;          // [-] random, new for every start
+  std::int64_t started_ns = 0;         // [ns] Unix epoch
+  std::uint64_t dds_deadline_missed = 0;  // [-] DDS deadline QoS misses (not the physics' pacing misses)
+  std::uint64_t peers_lost = 0;        // [-] peers seen dying or stopping (real time)
 };
 
 // One sample of any topic; the variant index equals the Topic value.

@@ -1,11 +1,13 @@
 #include "cosim/participant.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <tuple>
 
 #include <spdlog/spdlog.h>
 
+#include "cosim/pacer.hpp"
 #include "cosim/time.hpp"
 
 namespace softloop::cosim {
@@ -100,12 +102,20 @@ LockstepParticipant::LockstepParticipant(std::unique_ptr<Transport> transport, P
     throw std::invalid_argument(options_.name + ": stage = " + std::to_string(options_.stage) + ": must be >= 0");
   }
   if (options_.rate_hz) RateGrid::from_hz(*options_.rate_hz, options_.name + ": rate");
+  if (options_.output_rate_hz) RateGrid::from_hz(*options_.output_rate_hz, options_.name + ": output rate");
   if (options_.timeout.count() <= 0) {
     throw std::invalid_argument(options_.name + ": timeout = " + std::to_string(options_.timeout.count()) +
                                 " ms: must be positive");
   }
   for (const DataTopic t : options_.inputs) inputs_ |= mask_of(t);
   for (const DataTopic t : options_.outputs) outputs_ |= mask_of(t);
+  identity_ = new_identity();
+  created_ = steady_clock::now();
+  Status self;
+  self.robot_id = options_.robot_id;
+  self.participant = options_.name;
+  stamp(self, identity_);
+  inbox_.peers.set_self(self);
   transport_->advertise(Topic::status);
   transport_->advertise(Topic::step_ack);
   for (const DataTopic t : options_.outputs) transport_->advertise(static_cast<Topic>(t));
@@ -139,7 +149,11 @@ void LockstepParticipant::publish_status(ParticipantState state, const std::stri
   s.commands_clamped = health_.commands_clamped;
   s.bad_messages = health_.bad_messages;
   s.deadline_misses = health_.deadline_misses;
+  health_.dds_deadline_missed = transport_->deadline_misses();
+  s.dds_deadline_missed = health_.dds_deadline_missed;
+  s.peers_lost = health_.peers_lost;
   s.message = message.substr(0, 255);
+  stamp(s, identity_);
   try {
     transport_->publish(Message(std::move(s)));
   } catch (const std::exception&) {
@@ -147,17 +161,71 @@ void LockstepParticipant::publish_status(ParticipantState state, const std::stri
   }
 }
 
+// Lockstep: the physics or a roster peer failed, stopped or was lost. Real time: only the physics counts (the
+// others may die and come back). Either way: a process with this participant's name that started earlier.
 std::optional<std::string> LockstepParticipant::peer_failure() const {
+  refusal_ = inbox_.peers.refusal();
+  if (refusal_) return refusal_;
+  const bool real_time = roster_clock_ && !roster_clock_->lockstep;
   for (const auto& [name, s] : inbox_.statuses) {
     if (name == options_.name) continue;
-    if (s.state != ParticipantState::failed && s.state != ParticipantState::stopped) continue;
     const bool master = s.stage < 0;
-    const bool in_roster = roster_clock_ && find_in_roster(*roster_clock_, name) != nullptr;
-    if (master || in_roster) {
+    const bool in_roster = !real_time && roster_clock_ && find_in_roster(*roster_clock_, name) != nullptr;
+    if (!master && !in_roster) continue;
+    if (s.state == ParticipantState::failed || s.state == ParticipantState::stopped) {
       return name + " " + std::string(state_name(s.state)) + (s.message.empty() ? "" : ": " + s.message);
+    }
+    if (auto why = inbox_.peers.down_reason(name)) {
+      return *why + (master ? " (a run ends with its physics; a restarted physics starts a new run)" : "");
     }
   }
   return std::nullopt;
+}
+
+RunResult LockstepParticipant::end_because(const std::string& failure) {
+  // refused: leave without a Status (a failed Status under the shared key would end the other's run)
+  if (refusal_) return {RunOutcome::failed, *refusal_, steps_};
+  return fail("stopping because " + failure, steps_);
+}
+
+// Peers that died, stopped, came back or are duplicated => log lines and counters (the run goes on)
+void LockstepParticipant::watch_peers() {
+  std::vector<PeerEvent> events;
+  {
+    std::lock_guard lock(inbox_.mutex);
+    events = inbox_.peers.take_events();
+  }
+  for (const PeerEvent& e : events) {
+    const std::string at = " at t = " + std::to_string(to_seconds(last_time_)) + " s";
+    switch (e.kind) {
+      case PeerEvent::Kind::lost:
+      case PeerEvent::Kind::left:
+      case PeerEvent::Kind::ended:
+        if (e.status.state == ParticipantState::finished) break;
+        ++health_.peers_lost;
+        spdlog::warn("{}{}", describe(e), at);
+        break;
+      case PeerEvent::Kind::back: spdlog::info("{}{}", describe(e), at); break;
+      case PeerEvent::Kind::duplicate: spdlog::warn("{}{}: the later one refuses itself", describe(e), at); break;
+    }
+  }
+}
+
+// Real time, once: the DDS deadlines of the Clock read and of the periodic outputs (poses, tendon commands)
+void LockstepParticipant::set_deadlines(const Clock& clock) {
+  deadlines_set_ = true;
+  const double f = clock.real_time_factor;
+  if (!(std::isfinite(f) && f >= kMinRealTimeFactor) || clock.step_ns <= 0) return;
+  transport_->set_deadline(Topic::clock, deadline_period(clock.step_ns, f));
+  const std::optional<double> rate = options_.output_rate_hz ? options_.output_rate_hz : options_.rate_hz;
+  if (!rate) return;
+  const RateGrid grid = RateGrid::from_hz(*rate, options_.name + ": output rate");
+  const SimTime period = grid.time_of(1) - grid.time_of(0);
+  for (const DataTopic t : options_.outputs) {
+    if (t == DataTopic::pose_measurement || t == DataTopic::tendon_command) {
+      transport_->set_deadline(static_cast<Topic>(t), deadline_period(period, f));
+    }
+  }
 }
 
 StepInputs LockstepParticipant::take_inputs(const Clock& clock, SimTime due_time) {
@@ -200,9 +268,12 @@ RunResult LockstepParticipant::stopped(std::uint64_t step) {
 // The next Clock (step >= next_step_), or a failed peer => clock
 std::optional<RunResult> LockstepParticipant::await_clock(const std::function<bool()>& stop_requested, Clock& clock) {
   std::optional<std::string> failure;
+  // before the first Clock: long enough on the domain to have seen a process of the same name already there
+  const auto discovered = created_ + transport_->discovery_time();
   const auto got_clock = [&] {
     failure = peer_failure();
-    return failure || (inbox_.clock && inbox_.clock->step >= next_step_);
+    return failure || (inbox_.clock && inbox_.clock->step >= next_step_ &&
+                       (started_ || steady_clock::now() >= discovered));
   };
   switch (wait_on(inbox_, got_clock, steady_clock::now() + options_.timeout, options_.heartbeat,
                   [this] { publish_status(state_, ""); }, stop_requested)) {
@@ -216,7 +287,7 @@ std::optional<RunResult> LockstepParticipant::await_clock(const std::function<bo
                   steps_);
     case WaitEnd::ready: break;
   }
-  if (failure) return fail("stopping because " + *failure, steps_);
+  if (failure) return end_because(*failure);
   std::lock_guard lock(inbox_.mutex);
   clock = *inbox_.clock;
   return std::nullopt;
@@ -233,7 +304,15 @@ std::optional<RunResult> LockstepParticipant::check_clock(const Clock& clock) {
   }
   if (!started_ && clock.step != 0) return fail("joined a lockstep run already at step " + std::to_string(clock.step), steps_);
   if (clock.step != next_step_) {
-    return fail("Clock jumped from step " + std::to_string(next_step_) + " to " + std::to_string(clock.step), steps_);
+    std::string why;
+    {
+      std::lock_guard lock(inbox_.mutex);
+      for (const auto& [name, s] : inbox_.statuses) {
+        if (s.stage < 0 && inbox_.peers.down_reason(name)) why = ": " + *inbox_.peers.down_reason(name);
+      }
+    }
+    return fail("Clock jumped from step " + std::to_string(next_step_) + " to " + std::to_string(clock.step) + why,
+                steps_);
   }
   return std::nullopt;
 }
@@ -281,7 +360,7 @@ std::optional<RunResult> LockstepParticipant::await_inputs(const Clock& clock,
     }
     case WaitEnd::ready: break;
   }
-  if (failure) return fail("stopping because " + *failure, steps_);
+  if (failure) return end_because(*failure);
   return std::nullopt;
 }
 
@@ -334,7 +413,9 @@ RunResult LockstepParticipant::run(const StepFunction& on_step, const std::funct
   next_step_ = 0;
   steps_ = 0;
   started_ = false;
+  deadlines_set_ = false;
   state_ = ParticipantState::joining;
+  last_beat_ = steady_clock::now();
   publish_status(state_, "");
   while (true) {
     if (stop_requested && stop_requested()) return stopped(next_step_);
@@ -348,6 +429,18 @@ RunResult LockstepParticipant::run(const StepFunction& on_step, const std::funct
       return {RunOutcome::finished, "", steps_};
     }
     if (!clock.lockstep && started_ && clock.step > next_step_) health_.deadline_misses += clock.step - next_step_;
+    if (!clock.lockstep && !deadlines_set_) {
+      try {
+        set_deadlines(clock);
+      } catch (const std::exception& e) {
+        return fail(std::string("transport failure: ") + e.what(), steps_);
+      }
+    }
+    watch_peers();
+    if (!clock.lockstep && steady_clock::now() - last_beat_ > std::chrono::seconds(1)) {
+      publish_status(ParticipantState::running, "");
+      last_beat_ = steady_clock::now();
+    }
     started_ = true;
     state_ = ParticipantState::running;
     roster_clock_ = clock;

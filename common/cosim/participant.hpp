@@ -27,8 +27,14 @@
 // run() returns, never throws:
 //   finished - the physics ended the run (Clock.end_of_run); Status finished was published;
 //   stopped  - stop_requested() became true; Status stopped was published (the run fails for the others);
-//   failed   - a timeout, a failed or stopped peer, not being in the roster, or on_step threw; `message`
-//              says which, and Status failed with that message was published.
+//   failed   - a timeout, a failed, stopped or lost peer (lockstep: the physics or a roster participant; real
+//              time: the physics only), not being in the roster, or on_step threw; `message` says which, and
+//              Status failed with that message was published. Also: refused, when another process with the same
+//              name and robot id started before this one; then nothing more is published.
+// In real time a peer other than the physics that dies (liveliness lease, cosim/peers.hpp) or stops is logged
+// and counted (HealthCounters::peers_lost) and the run goes on; the physics lost ends the run: a run does not
+// continue across a physics restart. Before acting on its first Clock a participant stays on the domain for
+// Transport::discovery_time(), to see a duplicate of itself.
 // on_step runs on the caller's thread. After a failure, the participant cannot be run again.
 
 #include <chrono>
@@ -39,6 +45,7 @@
 #include <string>
 #include <vector>
 
+#include "cosim/identity.hpp"
 #include "cosim/inbox.hpp"
 #include "cosim/messages.hpp"
 #include "cosim/time.hpp"
@@ -56,6 +63,9 @@ struct ParticipantOptions {
   // (StepInputs::due_time = t_n), inputs of the steps in between are kept for it; a rate above 1/h acts at
   // every step. Unset: every step. The participant still acks every step.
   std::optional<double> rate_hz;
+  // [Hz] real time: the rate at which its poses or tendon commands are published (the DDS deadline of those
+  // writers: kDeadlineSlack periods, cosim/pacer.hpp). Unset: rate_hz, or no deadline.
+  std::optional<double> output_rate_hz;
   std::chrono::milliseconds timeout{10'000};    // wall time without progress before the run fails
   std::chrono::milliseconds heartbeat{250};     // Status period while waiting
 };
@@ -67,6 +77,8 @@ struct HealthCounters {
   std::uint64_t commands_clamped = 0;   // [-]
   std::uint64_t bad_messages = 0;       // [-] malformed inputs ignored
   std::uint64_t deadline_misses = 0;    // [-] real time: Clocks skipped because the participant was late
+  std::uint64_t dds_deadline_missed = 0;  // [-] real time: DDS deadline misses (Clock read, periodic outputs)
+  std::uint64_t peers_lost = 0;         // [-] other participants seen dying (liveliness) or stopping
 };
 
 // The inputs of one call of the step function. Each vector holds the samples received since the previous
@@ -143,6 +155,9 @@ class LockstepParticipant {
  private:
   void publish_status(ParticipantState state, const std::string& message);
   std::optional<std::string> peer_failure() const;  // requires inbox_.mutex
+  RunResult end_because(const std::string& failure);
+  void watch_peers();
+  void set_deadlines(const Clock& clock);
   StepInputs take_inputs(const Clock& clock, SimTime due_time);
   RunResult fail(std::string message, std::uint64_t steps);
   RunResult stopped(std::uint64_t step);
@@ -169,6 +184,12 @@ class LockstepParticipant {
   std::uint64_t next_step_ = 0;   // the Clock step expected next
   std::uint64_t steps_ = 0;       // Clocks acted on
   bool started_ = false;          // a Clock was taken
+  bool deadlines_set_ = false;    // real time: set_deadlines() done
+  std::chrono::steady_clock::time_point last_beat_{};
+  // who this process is
+  Identity identity_;
+  std::chrono::steady_clock::time_point created_{};
+  mutable std::optional<std::string> refusal_;  // set by peer_failure(): why this process must not join
 };
 
 }  // namespace softloop::cosim

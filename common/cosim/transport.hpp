@@ -7,7 +7,9 @@
 // destructor calls it.
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
+#include <string>
 
 #include "cosim/messages.hpp"
 
@@ -30,6 +32,30 @@ class Transport {
   virtual bool flush(std::chrono::milliseconds timeout) = 0;
   // Stops every delivery and releases the transport's resources.
   virtual void close() = 0;
+
+  // Liveliness. The process behind Status samples this transport delivered is gone: its liveliness lease
+  // expired (killed, or hung in the DDS layer) or it left the domain. `instance` is Status.instance of its
+  // last sample. Call before subscribe(Topic::status); runs on a transport thread; must not throw or publish.
+  struct PeerLost {
+    std::string robot_id;
+    std::string participant;
+    std::uint64_t instance = 0;
+    bool left = false;  // true: it left (its endpoints were removed); false: its lease expired
+  };
+  using LostHandler = std::function<void(const PeerLost&)>;
+  // Default: the transport cannot tell (no events).
+  virtual void on_peer_lost(LostHandler handler) { (void)handler; }
+
+  // Wall time after its creation by which this transport has received what the processes already running
+  // publish (their TRANSIENT_LOCAL Status): a participant looks that long for a duplicate of itself before it
+  // takes part in a run. 0: everything is there at once (in-memory bus).
+  virtual std::chrono::milliseconds discovery_time() const { return std::chrono::milliseconds(0); }
+
+  // Real time: a sample of `topic` is due every `period` of wall time (DDS deadline QoS: offered by this
+  // transport's writer of the topic, requested by its reader, whichever it has). Default: no deadline.
+  virtual void set_deadline(Topic topic, std::chrono::nanoseconds period) { (void)topic; (void)period; }
+  // [-] deadlines missed so far, offered (writers) plus requested (readers); 0 without deadlines.
+  virtual std::uint64_t deadline_misses() const { return 0; }
 };
 
 }  // namespace softloop::cosim

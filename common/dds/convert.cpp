@@ -104,6 +104,7 @@ msg::Clock to_idl(const cosim::Clock& m) {
     r.counts(e.counts);
     o.roster().push_back(std::move(r));
   }
+  o.real_time_factor(m.real_time_factor);
   return o;
 }
 
@@ -133,6 +134,12 @@ msg::Status to_idl(const cosim::Status& m) {
   o.deadline_misses(m.deadline_misses);
   o.solver_failures(m.solver_failures);
   o.message(m.message.substr(0, 255));
+  o.host(m.host.substr(0, 63));
+  o.pid(m.pid);
+  o.instance(m.instance);
+  o.started_ns(m.started_ns);
+  o.dds_deadline_missed(m.dds_deadline_missed);
+  o.peers_lost(m.peers_lost);
   return o;
 }
 
@@ -210,6 +217,7 @@ cosim::Clock from_idl(const msg::Clock& m) {
     for (std::size_t x = 0; x < cosim::kDataTopicCount; ++x) e.counts[x] = r.counts()[x];
     o.roster.push_back(std::move(e));
   }
+  o.real_time_factor = m.real_time_factor();
   return o;
 }
 
@@ -240,6 +248,12 @@ cosim::Status from_idl(const msg::Status& m) {
   o.deadline_misses = m.deadline_misses();
   o.solver_failures = m.solver_failures();
   o.message = m.message();
+  o.host = m.host();
+  o.pid = m.pid();
+  o.instance = m.instance();
+  o.started_ns = m.started_ns();
+  o.dds_deadline_missed = m.dds_deadline_missed();
+  o.peers_lost = m.peers_lost();
   return o;
 }
 

@@ -2,9 +2,12 @@
 
 #include <array>
 #include <atomic>
+#include <condition_variable>
 #include <cstdlib>
+#include <map>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include <dds/softloopPubSubTypes.h>
 #include <dds/softloopTypeObject.h>
@@ -55,11 +58,60 @@ fdds::TypeSupport make_type(cosim::Topic t) {
   throw std::logic_error("unknown topic");
 }
 
-// Takes every sample, converts it and hands it on; never throws into Fast DDS.
+// The writers behind the Status samples received (publication handle => whose Status it carried), so that a
+// liveliness or matching change of a writer names the participant it belonged to.
+class WriterBook {
+ public:
+  void on_status(const fdds::InstanceHandle_t& writer, const cosim::Status& s) {
+    std::lock_guard lock(mutex_);
+    book_[writer] = {s.robot_id, s.participant, s.instance, false};
+  }
+  // The writer is gone (lease expired, or unmatched: `left`) => the handler, once per writer.
+  void on_gone(const fdds::InstanceHandle_t& writer, bool left) {
+    cosim::Transport::PeerLost p;
+    cosim::Transport::LostHandler handler;
+    {
+      std::lock_guard lock(mutex_);
+      const auto it = book_.find(writer);
+      if (it == book_.end()) return;
+      p = it->second;
+      p.left = left;
+      book_.erase(it);
+      handler = handler_;
+    }
+    if (handler) handler(p);
+  }
+  void set_handler(cosim::Transport::LostHandler h) {
+    std::lock_guard lock(mutex_);
+    handler_ = std::move(h);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<fdds::InstanceHandle_t, cosim::Transport::PeerLost> book_;
+  cosim::Transport::LostHandler handler_;
+};
+
+// Takes every sample, converts it and hands it on; never throws into Fast DDS. On the Status topic it also
+// reports writers that lost their liveliness or were unmatched (WriterBook).
 class Listener : public fdds::DataReaderListener {
  public:
-  Listener(cosim::Topic topic, cosim::Transport::Handler handler, std::atomic<std::uint64_t>& bad)
-      : topic_(topic), handler_(std::move(handler)), bad_(bad) {}
+  Listener(cosim::Topic topic, cosim::Transport::Handler handler, std::atomic<std::uint64_t>& bad, WriterBook& book)
+      : topic_(topic), handler_(std::move(handler)), bad_(bad), book_(book) {}
+
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
+    spdlog::debug("{} writers: {} alive ({:+}), {} not alive ({:+})", cosim::topic_name(topic_), status.alive_count,
+                  status.alive_count_change, status.not_alive_count, status.not_alive_count_change);
+    if (topic_ == cosim::Topic::status && status.not_alive_count_change > 0) {
+      book_.on_gone(status.last_publication_handle, false);
+    }
+  }
+
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
+    if (topic_ == cosim::Topic::status && status.current_count_change < 0) {
+      book_.on_gone(status.last_publication_handle, true);
+    }
+  }
 
   void on_data_available(fdds::DataReader* reader) override {
     switch (topic_) {
@@ -82,7 +134,11 @@ class Listener : public fdds::DataReaderListener {
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       try {
-        handler_(cosim::Message(std::in_place_index<static_cast<std::size_t>(T)>, from_idl(sample)));
+        auto m = from_idl(sample);
+        if constexpr (T == cosim::Topic::status) {
+          if (info.instance_state == fdds::ALIVE_INSTANCE_STATE) book_.on_status(info.publication_handle, m);
+        }
+        handler_(cosim::Message(std::in_place_index<static_cast<std::size_t>(T)>, std::move(m)));
       } catch (const std::exception& e) {
         ++bad_;
         spdlog::warn("ignoring a {} sample: {}", cosim::topic_name(T), e.what());
@@ -93,6 +149,7 @@ class Listener : public fdds::DataReaderListener {
   cosim::Topic topic_;
   cosim::Transport::Handler handler_;
   std::atomic<std::uint64_t>& bad_;
+  WriterBook& book_;
 };
 
 std::mutex profiles_mutex;
@@ -139,6 +196,9 @@ class DdsTransport final : public cosim::Transport {
     }
     writers_[i] = publisher_->create_datawriter(topic_for(topic), q, nullptr);
     if (!writers_[i]) throw std::runtime_error("cannot create a DataWriter for " + name_of(topic));
+    if (topic == cosim::Topic::status && q.liveliness().kind == fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS) {
+      start_asserting(writers_[i], q.liveliness().announcement_period);
+    }
   }
 
   void subscribe(cosim::Topic topic, Handler handler) override {
@@ -148,7 +208,7 @@ class DdsTransport final : public cosim::Transport {
     if (subscriber_->get_datareader_qos_from_profile(reader_profile(topic), q) != ReturnCode_t::RETCODE_OK) {
       q = default_reader_qos(topic);
     }
-    listeners_[i] = std::make_unique<Listener>(topic, std::move(handler), bad_);
+    listeners_[i] = std::make_unique<Listener>(topic, std::move(handler), bad_, book_);
     readers_[i] = subscriber_->create_datareader(topic_for(topic), q, listeners_[i].get());
     if (!readers_[i]) throw std::runtime_error("cannot create a DataReader for " + name_of(topic));
   }
@@ -177,8 +237,44 @@ class DdsTransport final : public cosim::Transport {
     return all;
   }
 
+  void on_peer_lost(LostHandler handler) override { book_.set_handler(std::move(handler)); }
+  std::chrono::milliseconds discovery_time() const override { return kDiscoveryTime; }
+
+  void set_deadline(cosim::Topic topic, std::chrono::nanoseconds period) override {
+    const auto i = static_cast<std::size_t>(topic);
+    if (fdds::DataWriter* w = writers_[i]) {
+      fdds::DataWriterQos q = w->get_qos();
+      q.deadline().period = duration(period);
+      if (w->set_qos(q) != ReturnCode_t::RETCODE_OK) {
+        throw std::runtime_error("cannot set the deadline of the DataWriter of " + name_of(topic));
+      }
+    }
+    if (fdds::DataReader* r = readers_[i]) {
+      fdds::DataReaderQos q = r->get_qos();
+      q.deadline().period = duration(period);
+      if (r->set_qos(q) != ReturnCode_t::RETCODE_OK) {
+        throw std::runtime_error("cannot set the deadline of the DataReader of " + name_of(topic));
+      }
+    }
+  }
+
+  std::uint64_t deadline_misses() const override {
+    std::uint64_t n = 0;
+    for (auto* w : writers_) {
+      fdds::OfferedDeadlineMissedStatus st;
+      if (w && w->get_offered_deadline_missed_status(st) == ReturnCode_t::RETCODE_OK) n += st.total_count;
+    }
+    for (auto* r : readers_) {
+      fdds::RequestedDeadlineMissedStatus st;
+      if (r && r->get_requested_deadline_missed_status(st) == ReturnCode_t::RETCODE_OK) n += st.total_count;
+    }
+    return n;
+  }
+
   void close() override {
     if (!participant_) return;
+    stop_asserting();
+    book_.set_handler(nullptr);
     // Listeners off first: no callback may run once close() returns.
     for (auto* r : readers_) {
       if (r) r->set_listener(nullptr);
@@ -210,7 +306,33 @@ class DdsTransport final : public cosim::Transport {
     return topics_[i];
   }
 
+  // The Status writer's MANUAL_BY_TOPIC liveliness: asserted every `period` while the process lives.
+  void start_asserting(fdds::DataWriter* w, const eprosima::fastrtps::Duration_t& period) {
+    const auto every = std::chrono::nanoseconds(period.to_ns());
+    asserter_ = std::thread([this, w, every] {
+      std::unique_lock lock(assert_mutex_);
+      while (!assert_stop_) {
+        lock.unlock();
+        w->assert_liveliness();
+        lock.lock();
+        assert_wake_.wait_for(lock, every, [this] { return assert_stop_; });
+      }
+    });
+  }
+  void stop_asserting() {
+    {
+      std::lock_guard lock(assert_mutex_);
+      assert_stop_ = true;
+    }
+    assert_wake_.notify_all();
+    if (asserter_.joinable()) asserter_.join();
+  }
+
   int domain_id_;
+  std::thread asserter_;
+  std::mutex assert_mutex_;
+  std::condition_variable assert_wake_;
+  bool assert_stop_ = false;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
@@ -219,6 +341,7 @@ class DdsTransport final : public cosim::Transport {
   std::array<fdds::DataReader*, cosim::kTopicCount> readers_{};
   std::array<std::unique_ptr<Listener>, cosim::kTopicCount> listeners_;
   std::atomic<std::uint64_t> bad_{0};
+  WriterBook book_;
 };
 
 }  // namespace

@@ -8,6 +8,11 @@ namespace softloop::dds {
 
 using namespace eprosima::fastdds::dds;
 
+eprosima::fastrtps::Duration_t duration(std::chrono::nanoseconds d) {
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(d.count() / 1'000'000'000),
+                                        static_cast<std::uint32_t>(d.count() % 1'000'000'000));
+}
+
 int history_depth(cosim::Topic topic) {
   switch (topic) {
     case cosim::Topic::clock: return 4;
@@ -35,6 +40,9 @@ DataWriterQos default_writer_qos(cosim::Topic topic) {
   // A lost datagram is repaired at the next heartbeat: 100 ms instead of Fast DDS's 3 s, so that a lockstep run
   // never stalls for seconds on one loss.
   q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
+  q.liveliness().kind = topic == cosim::Topic::status ? MANUAL_BY_TOPIC_LIVELINESS_QOS : AUTOMATIC_LIVELINESS_QOS;
+  q.liveliness().lease_duration = duration(kLivelinessLease);
+  q.liveliness().announcement_period = duration(kLivelinessAnnouncement);
   return q;
 }
 
@@ -45,6 +53,10 @@ DataReaderQos default_reader_qos(cosim::Topic topic) {
   q.history().kind = KEEP_LAST_HISTORY_QOS;
   q.history().depth = history_depth(topic);
   q.data_sharing().off();
+  if (topic == cosim::Topic::status) {
+    q.liveliness().kind = MANUAL_BY_TOPIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = duration(kLivelinessLease);
+  }
   return q;
 }
 

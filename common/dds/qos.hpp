@@ -9,6 +9,15 @@
 //   Clock                                   depth 4 per robot     (the physics waits for acks between clocks)
 //   StepAck, Status                         depth 4 / 1 per (robot, participant)
 // Writers: synchronous, heartbeat period 100 ms (repairs a lost sample within 0.1 s, not Fast DDS's 3 s).
+// Liveliness, lease kLivelinessLease on every writer: the data writers AUTOMATIC (asserted by their participant
+// every kLivelinessAnnouncement); the Status writer MANUAL_BY_TOPIC, asserted by the transport's own thread every
+// kLivelinessAnnouncement (and by every Status written). The Status reader requests MANUAL_BY_TOPIC with the same
+// lease, so the death of a process (kill -9, a crash, a hang of the process) is reported within kLivelinessLease
+// of its last assertion (Transport::on_peer_lost). Why not AUTOMATIC there: in Fast DDS 2.9.1 a reader's
+// AUTOMATIC assertion from any participant renews every AUTOMATIC writer it tracks, so a dead process stays alive
+// as long as another lives (eProsima/Fast-DDS#4373, fixed after 2.9 by #4501). Data readers keep the infinite
+// lease: they match any writer, e.g. softloop-replay's.
+// Deadline: none by default; in real time the transport sets it per topic (Transport::set_deadline).
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -16,8 +25,19 @@
 
 #include "cosim/messages.hpp"
 
+#include <chrono>
+
 namespace softloop::dds {
 
+inline constexpr std::chrono::milliseconds kLivelinessLease{1000};
+inline constexpr std::chrono::milliseconds kLivelinessAnnouncement{250};
+// Time after a participant's creation by which the Status of the processes already running on its domain has
+// arrived (discovery over UDP loopback and the TRANSIENT_LOCAL history: tens of ms here, measured by
+// ctest -R Duplicate): Transport::discovery_time().
+inline constexpr std::chrono::milliseconds kDiscoveryTime{500};
+
+// A std::chrono duration (>= 0) as a DDS Duration_t.
+eprosima::fastrtps::Duration_t duration(std::chrono::nanoseconds d);
 int history_depth(cosim::Topic topic);
 eprosima::fastdds::dds::DomainParticipantQos default_participant_qos();
 eprosima::fastdds::dds::DataWriterQos default_writer_qos(cosim::Topic topic);

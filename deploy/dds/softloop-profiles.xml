@@ -6,7 +6,10 @@
      softloop.<Topic>.writer and softloop.<Topic>.reader (common/dds/dds_transport.hpp).
      Every topic: RELIABLE (lockstep counts every sample), TRANSIENT_LOCAL (a process that starts late still
      gets what was published before it matched: start order is free), KEEP_LAST per instance (robot id,
-     or robot id + participant for StepAck and Status). -->
+     or robot id + participant for StepAck and Status). Liveliness: every writer has a 1 s lease, asserted every
+     0.25 s: AUTOMATIC on data topics, MANUAL_BY_TOPIC on Status (asserted by softloop's transport: common/dds/qos.hpp
+     says why); the Status reader requests MANUAL_BY_TOPIC with the same lease (a dead process is noticed within 1 s);
+     the other readers keep the infinite lease, so that they match any writer. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <!-- UDPv4 only: as fast as shared memory here for small samples, works across containers, and leaves
@@ -47,6 +50,17 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>1</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+          <announcement_period>
+            <sec>0</sec>
+            <nanosec>250000000</nanosec>
+          </announcement_period>
+        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -94,6 +108,17 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>1</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+          <announcement_period>
+            <sec>0</sec>
+            <nanosec>250000000</nanosec>
+          </announcement_period>
+        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -141,6 +166,17 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>1</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+          <announcement_period>
+            <sec>0</sec>
+            <nanosec>250000000</nanosec>
+          </announcement_period>
+        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -188,6 +224,17 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>1</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+          <announcement_period>
+            <sec>0</sec>
+            <nanosec>250000000</nanosec>
+          </announcement_period>
+        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -235,6 +282,17 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>1</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+          <announcement_period>
+            <sec>0</sec>
+            <nanosec>250000000</nanosec>
+          </announcement_period>
+        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -282,6 +340,17 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>1</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+          <announcement_period>
+            <sec>0</sec>
+            <nanosec>250000000</nanosec>
+          </announcement_period>
+        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -329,6 +398,17 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>1</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+          <announcement_period>
+            <sec>0</sec>
+            <nanosec>250000000</nanosec>
+          </announcement_period>
+        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -376,6 +456,17 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration>
+            <sec>1</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+          <announcement_period>
+            <sec>0</sec>
+            <nanosec>250000000</nanosec>
+          </announcement_period>
+        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -401,6 +492,13 @@
         <data_sharing>
           <kind>OFF</kind>
         </data_sharing>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration>
+            <sec>1</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+        </liveliness>
       </qos>
     </data_reader>
   </profiles>

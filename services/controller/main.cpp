@@ -102,6 +102,7 @@ int main(int argc, char** argv) {
     control::ControllerNode node(control_law, range, o, csv_path.empty() ? nullptr : &csv);
 
     cosim::ParticipantOptions p = control::ControllerNode::participant_options(service.robot_id);
+    p.output_rate_hz = rate_hz;  // real time: the DDS deadline of its outputs
     p.timeout = std::chrono::milliseconds(static_cast<long>(service.timeout_s * 1000));
     service.domain.participant_name = "softloop-controller";
     cosim::LockstepParticipant participant(dds::make_transport(service.domain), p);
@@ -126,7 +127,9 @@ int main(int argc, char** argv) {
                                {"measurements", c.measurements}, {"setpoints", c.setpoints},
                                {"rejected_inputs", c.rejected_inputs}, {"model_switches", c.model_switches},
                                {"commands_published", node.counters().commands_published},
-                               {"model_updates_refused", node.counters().model_updates_refused}},
+                               {"model_updates_refused", node.counters().model_updates_refused},
+                               {"dds_deadline_missed", static_cast<std::int64_t>(participant.health().dds_deadline_missed)},
+                               {"peers_lost", static_cast<std::int64_t>(participant.health().peers_lost)}},
                               t_s);
     spdlog::info("{} control steps ({} clamped, {} without measurement), {} commands published", c.control, c.clamped,
                  c.no_measurement + c.lost_hold + c.lost_relax, node.counters().commands_published);

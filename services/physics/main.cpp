@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   cosim::MasterOptions m;
   std::string model_path, out_path, participants, report_path, initial = "rest";
   sim::SolverOptions solver;
-  double step_s = 0.01, duration_s = 0.0, real_time = 0.0;
+  double step_s = 0.01, duration_s = 0.0, real_time = 0.0, relax_after_s = 0.5;
   std::optional<double> rel_tol, abs_tol;
   app::add_log_level_option(cli, log_level);
   dds::add_service_options(cli, service);
@@ -52,7 +52,30 @@ int main(int argc, char** argv) {
   cli.add_option("--duration", duration_s, "[s] simulated time; 0 runs until SIGINT/SIGTERM")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cli.add_option("--real-time", real_time, "pace to the wall clock at this factor (1 = real time); 0 = lockstep")
+  cli.add_option("--real-time", real_time,
+                 "pace to the wall clock at this factor (1 = real time, at least " +
+                     std::to_string(cosim::kMinRealTimeFactor).substr(0, 5) + "); 0 = lockstep")
+      ->check([](const std::string& text) -> std::string {
+        double f = 0.0;
+        try {
+          std::size_t used = 0;
+          f = std::stod(text, &used);
+          if (used != text.size()) throw std::invalid_argument(text);
+        } catch (const std::exception&) {
+          return "--real-time = " + text + ": not a number";
+        }
+        if (f == 0.0 || (std::isfinite(f) && f >= cosim::kMinRealTimeFactor)) return "";
+        return "--real-time = " + text + ": must be 0 (lockstep) or a finite factor >= " +
+               std::to_string(cosim::kMinRealTimeFactor).substr(0, 5) + " (slower pacing is not supported)";
+      })
+      ->capture_default_str();
+  cli.add_option("--on-command-loss", m.on_command_loss,
+                 "real time, a participant that publishes TendonCommand dies or stops: hold the last tensions, or "
+                 "relax them to each tendon's minimum after --relax-after without a command")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, cosim::CommandLossPolicy>{
+          {"hold", cosim::CommandLossPolicy::hold}, {"relax", cosim::CommandLossPolicy::relax}}))
+      ->default_str("hold");
+  cli.add_option("--relax-after", relax_after_s, "[s] --on-command-loss relax: wall time without a command before relaxing")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cli.add_option("--out-of-range", m.out_of_range, "a finite tension outside its range: clamp or reject")
@@ -84,6 +107,7 @@ int main(int argc, char** argv) {
     m.step_ns = cosim::from_seconds(step_s, "--step");
     m.duration_ns = cosim::from_seconds(duration_s, "--duration");
     if (real_time > 0) m.real_time_factor = real_time;
+    m.relax_after = std::chrono::milliseconds(std::llround(relax_after_s * 1000));
     m.timeout = std::chrono::milliseconds(static_cast<long>(service.timeout_s * 1000));
     // the state file: written to OUT.partial, renamed to OUT unless the run failed (then the partial file stays)
     std::optional<app::AtomicFile> file;
@@ -114,10 +138,12 @@ int main(int argc, char** argv) {
     const cosim::RunResult r = master.run(plant, [] { return app::stop_requested(); });
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto& c = master.counters();
-    spdlog::info("{} steps, {} states, {} commands ({} rejected, {} clamped), {} solver failures, {} deadline misses; "
+    spdlog::info("{} steps, {} states, {} commands ({} rejected, {} clamped), {} solver failures, {} deadline misses "
+                 "(pacing), {} DDS deadline misses, {} peers lost, {} back, {} relaxations; "
                  "wall {:.3f} s; stepping {:.3f} s: plant {:.3f} s, waiting for acks {:.3f} s",
                  c.steps, c.states, c.commands_received, c.commands_rejected, c.commands_clamped, c.solver_failures,
-                 c.deadline_misses, wall, c.loop_seconds, c.plant_seconds, c.wait_seconds);
+                 c.deadline_misses, c.dds_deadline_missed, c.peers_lost, c.peers_back, c.relaxations, wall,
+                 c.loop_seconds, c.plant_seconds, c.wait_seconds);
     if (file && r.outcome != cosim::RunOutcome::failed) file->commit();
     const cosim::LatencySummary lat = master.loop_latency();
     const auto ns = [](double us) { return static_cast<std::int64_t>(std::llround(us * 1e3)); };
@@ -128,6 +154,10 @@ int main(int argc, char** argv) {
                        {"commands_clamped", static_cast<std::int64_t>(c.commands_clamped)},
                        {"solver_failures", static_cast<std::int64_t>(c.solver_failures)},
                        {"deadline_misses", static_cast<std::int64_t>(c.deadline_misses)},
+                       {"dds_deadline_missed", static_cast<std::int64_t>(c.dds_deadline_missed)},
+                       {"peers_lost", static_cast<std::int64_t>(c.peers_lost)},
+                       {"peers_back", static_cast<std::int64_t>(c.peers_back)},
+                       {"relaxations", static_cast<std::int64_t>(c.relaxations)},
                        {"plant_ns", ns(c.plant_seconds * 1e6)}, {"wait_ns", ns(c.wait_seconds * 1e6)},
                        {"loop_ns", ns(c.loop_seconds * 1e6)},
                        {"loop_latency_samples", static_cast<std::int64_t>(lat.samples)},

@@ -80,6 +80,8 @@ int main(int argc, char** argv) {
     app::write_report(report_path, "planner",
                               {{"setpoints_published", c.setpoints_published}, {"states_recorded", c.states_recorded},
                                {"poses_received", c.poses_received},
+                               {"dds_deadline_missed", static_cast<std::int64_t>(participant.health().dds_deadline_missed)},
+                               {"peers_lost", static_cast<std::int64_t>(participant.health().peers_lost)},
                                {"setpoints_planned", node.trajectory() ? static_cast<std::int64_t>(node.trajectory()->setpoints.size()) : 0}},
                               t_s);
     spdlog::info("{} setpoints published, {} states recorded", c.setpoints_published, c.states_recorded);

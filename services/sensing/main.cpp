@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
     p.robot_id = service.robot_id;
     p.inputs = {cosim::DataTopic::robot_state};
     p.outputs = {cosim::DataTopic::pose_measurement};
+    p.output_rate_hz = s.rate_hz;  // real time: the DDS deadline of its outputs
     p.timeout = std::chrono::milliseconds(static_cast<long>(service.timeout_s * 1000));
     service.domain.participant_name = "softloop-sensing";
     cosim::LockstepParticipant participant(dds::make_transport(service.domain), p);
@@ -84,7 +85,9 @@ int main(int argc, char** argv) {
                         {{"steps", static_cast<std::int64_t>(result.steps)},
                          {"states_received", static_cast<std::int64_t>(states_received)},
                          {"poses_published", static_cast<std::int64_t>(published)},
-                         {"poses_dropped", static_cast<std::int64_t>(sensor.dropped())}},
+                         {"poses_dropped", static_cast<std::int64_t>(sensor.dropped())},
+                         {"dds_deadline_missed", static_cast<std::int64_t>(participant.health().dds_deadline_missed)},
+                         {"peers_lost", static_cast<std::int64_t>(participant.health().peers_lost)}},
                         cosim::to_seconds(last_t));
     }
     return cosim::exit_code(result);

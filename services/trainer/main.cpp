@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
     }
     control::TrainerNode node(range, o);
     cosim::ParticipantOptions p = control::TrainerNode::participant_options(service.robot_id);
+    p.output_rate_hz = o.rate_hz;  // real time: the DDS deadline of its outputs
     p.timeout = std::chrono::milliseconds(static_cast<long>(service.timeout_s * 1000));
     service.domain.participant_name = "softloop-trainer";
     cosim::LockstepParticipant participant(dds::make_transport(service.domain), p);
@@ -99,6 +100,8 @@ int main(int argc, char** argv) {
         {"samples_skipped", c.samples_skipped},       {"stale_samples", c.stale_samples},
         {"model_updates_published", c.model_updates_published}};
     for (const auto& [kind, ms] : c.train_wall_ms) counters["train_wall_ms_" + kind] = ms;
+    counters["dds_deadline_missed"] = static_cast<std::int64_t>(participant.health().dds_deadline_missed);
+    counters["peers_lost"] = static_cast<std::int64_t>(participant.health().peers_lost);
     app::write_report(report_path, "trainer", counters, t_s);
     return 0;
   } catch (const std::exception& e) {

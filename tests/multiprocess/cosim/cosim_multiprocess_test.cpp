@@ -312,13 +312,15 @@ TEST_F(CosimProcesses, KillingSensingStopsTheOthersWithAClearMessage) {
   EXPECT_NE(rp, -1) << "physics still running";
   EXPECT_NE(rc, 0);
   EXPECT_NE(rc, -1) << "cmd still running";
-  // the timeout is 3 s; the rest is two DDS teardowns, which take seconds on a loaded 2-core machine
-  EXPECT_LT(took, 9s) << "the timeout is 3 s";
+  // noticed by the liveliness lease (1 s), before the 3 s timeout; the rest is two DDS teardowns, which take
+  // seconds on a loaded 2-core machine
+  EXPECT_LT(took, 6s) << "the lease is 1 s";
   // the physics names the dead process; cmd (stage 2, waiting for sensing) names it too, or relays the physics
-  EXPECT_NE(physics->log().find("no StepAck from sensing"), std::string::npos) << physics->log();
+  const std::string who = "sensing (pid " + std::to_string(sensing->pid()) + " on host";
+  EXPECT_NE(physics->log().find("stopping because " + who), std::string::npos) << physics->log();
+  EXPECT_NE(physics->log().find("lost: its liveliness lease expired"), std::string::npos) << physics->log();
   const std::string cmd_log = cmd->log();
-  EXPECT_TRUE(cmd_log.find("no StepAck from sensing") != std::string::npos ||
-              cmd_log.find("physics failed") != std::string::npos)
+  EXPECT_TRUE(cmd_log.find(who) != std::string::npos || cmd_log.find("physics failed") != std::string::npos)
       << cmd_log;
 }
 
@@ -337,8 +339,11 @@ TEST_F(CosimProcesses, KillingPhysicsStopsTheOthersWithAClearMessage) {
   EXPECT_NE(rs, -1);
   EXPECT_NE(rc, 0);
   EXPECT_NE(rc, -1);
-  EXPECT_NE(sensing->log().find("from the physics within 2"), std::string::npos) << sensing->log();
-  EXPECT_NE(cmd->log().find("from the physics within 2"), std::string::npos) << cmd->log();
+  // noticed by the liveliness lease (1 s), before their 2 s timeout
+  const std::string who = "physics (pid " + std::to_string(physics->pid()) + " on host";
+  EXPECT_NE(sensing->log().find(who), std::string::npos) << sensing->log();
+  EXPECT_NE(sensing->log().find("lost: its liveliness lease expired"), std::string::npos) << sensing->log();
+  EXPECT_NE(cmd->log().find(who), std::string::npos) << cmd->log();
 }
 
 TEST_F(CosimProcesses, SigtermShutsDownCleanlyAndTellsTheOthers) {

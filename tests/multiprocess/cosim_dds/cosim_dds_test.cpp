@@ -129,6 +129,9 @@ TEST(DdsProfiles, XmlProfilesLoadAndAgreeWithTheQosInCode) {
     EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, wc.reliable_writer_qos().times.heartbeatPeriod)
         << writer_profile(topic);
     EXPECT_EQ(w.publish_mode().kind, wc.publish_mode().kind);
+    EXPECT_EQ(w.liveliness().kind, wc.liveliness().kind) << writer_profile(topic);
+    EXPECT_EQ(w.liveliness().lease_duration, wc.liveliness().lease_duration) << writer_profile(topic);
+    EXPECT_EQ(w.liveliness().announcement_period, wc.liveliness().announcement_period) << writer_profile(topic);
     fdds::DataReaderQos r;
     ASSERT_EQ(subscriber->get_datareader_qos_from_profile(reader_profile(topic), r), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
         << reader_profile(topic);
@@ -136,6 +139,8 @@ TEST(DdsProfiles, XmlProfilesLoadAndAgreeWithTheQosInCode) {
     EXPECT_EQ(r.history().depth, rc.history().depth) << reader_profile(topic);
     EXPECT_EQ(r.durability().kind, rc.durability().kind);
     EXPECT_EQ(r.reliability().kind, rc.reliability().kind);
+    EXPECT_EQ(r.liveliness().kind, rc.liveliness().kind) << reader_profile(topic);
+    EXPECT_EQ(r.liveliness().lease_duration, rc.liveliness().lease_duration) << reader_profile(topic);
   }
   participant->delete_contained_entities();
   factory->delete_participant(participant);

@@ -1,6 +1,9 @@
 // Real-time pacing on an injected clock: wall(t) = wall_0 + t / factor.
 #include "cosim/pacer.hpp"
 
+#include <cmath>
+#include <limits>
+
 #include <gtest/gtest.h>
 
 namespace softloop::cosim {
@@ -39,6 +42,34 @@ TEST(Pacer, ReportsLatenessWithoutSleeping) {
 TEST(Pacer, RejectsNonPositiveFactor) {
   EXPECT_THROW(Pacer(0.0), std::invalid_argument);
   EXPECT_THROW(Pacer(-1.0), std::invalid_argument);
+}
+
+TEST(Pacer, RejectsNonFiniteAndTooSlowFactors) {
+  EXPECT_THROW(Pacer(std::nan("")), std::invalid_argument);
+  EXPECT_THROW(Pacer(std::numeric_limits<double>::infinity()), std::invalid_argument);
+  EXPECT_THROW(Pacer(1e-9), std::invalid_argument);
+  EXPECT_NO_THROW({ Pacer p(kMinRealTimeFactor); });
+}
+
+// At the slowest factor one 10 ms step is 10 s of wall time; a stop request ends the wait within one slice.
+TEST(Pacer, AStopRequestEndsTheWaitWithinOneSlice) {
+  FakeWall w;
+  Pacer p(
+      kMinRealTimeFactor, [&] { return w.now; },
+      [&](Pacer::Clock::time_point until) {
+        w.sleeps.push_back(until);
+        w.now = until;
+      });
+  p.start();
+  int polls = 0;
+  EXPECT_EQ(p.wait_until(10'000'000, [&] { return ++polls > 3; }), 0);
+  ASSERT_EQ(w.sleeps.size(), 3u);
+  EXPECT_EQ(w.now - Pacer::Clock::time_point{}, 3 * Pacer::kStopPollPeriod);
+  // without a stop request the same wait sleeps in slices up to the target
+  w.sleeps.clear();
+  EXPECT_EQ(p.wait_until(10'000'000, [] { return false; }), 0);
+  EXPECT_EQ(w.now - Pacer::Clock::time_point{}, std::chrono::seconds(10));
+  EXPECT_EQ(w.sleeps.size(), 200u - 3u);
 }
 
 TEST(Pacer, RealClockHoldsTheRate) {
