@@ -418,8 +418,8 @@ std::optional<RunResult> ClockMaster::watch_peers(Plant& plant) {
       ++counters_.relaxations;
       std::string names;
       for (const auto& [name, t] : command_gaps_) names += (names.empty() ? "" : ", ") + name;
-      spdlog::warn("no TendonCommand for {:.3f} s since {} went away {}: tensions relaxed to each tendon's minimum",
-                   std::chrono::duration<double>(now - since).count(), names, at);
+      spdlog::warn("tensions relaxed to each tendon's minimum {}: no TendonCommand for {:.3f} s since {} went away", at,
+                   std::chrono::duration<double>(now - since).count(), names);
     }
   }
   return std::nullopt;

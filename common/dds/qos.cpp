@@ -26,6 +26,7 @@ DomainParticipantQos default_participant_qos() {
   DomainParticipantQos q = PARTICIPANT_QOS_DEFAULT;
   q.transport().use_builtin_transports = false;
   q.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  q.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = duration(kParticipantAnnouncement);
   return q;
 }
 

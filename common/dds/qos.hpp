@@ -1,6 +1,6 @@
 #pragma once
 // The QoS of every softloop topic, in code; an XML profile of the documented name replaces it (dds_transport.hpp).
-// Participant: UDPv4 only, no shared-memory transport and no data-sharing. On this kind of machine UDP loopback
+// Participant: UDPv4 only, no shared-memory transport and no data-sharing, announced every kParticipantAnnouncement. On this kind of machine UDP loopback
 // is as fast as shared memory for softloop's small samples (measured: ~30-50 us best-effort round trips either way), works between containers on
 // a bridge network, and leaves nothing in /dev/shm (Fast DDS 2.9 sometimes leaves sem.fastrtps_port*_mutex
 // files behind after a clean shutdown with SHM). An XML participant profile may turn SHM back on.
@@ -35,6 +35,9 @@ inline constexpr std::chrono::milliseconds kLivelinessAnnouncement{250};
 // arrived (discovery over UDP loopback and the TRANSIENT_LOCAL history: tens of ms here, measured by
 // ctest -R Duplicate): Transport::discovery_time().
 inline constexpr std::chrono::milliseconds kDiscoveryTime{500};
+// Participant (SPDP) announcements every 0.5 s instead of Fast DDS's 3 s: a process restarted after a kill -9 (on
+// the ports of the dead one) was at times found by some peers only at their next announcement, 3 s later.
+inline constexpr std::chrono::milliseconds kParticipantAnnouncement{500};
 
 // A std::chrono duration (>= 0) as a DDS Duration_t.
 eprosima::fastrtps::Duration_t duration(std::chrono::nanoseconds d);

@@ -84,6 +84,8 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
                        "--participants", participants, "--out", PhaseFiles::robot_state_csv(ctx.phase_dir),
                        "--report", PhaseFiles::report(ctx.phase_dir, "physics")});
     if (t.mode() == REAL_TIME) a.insert(a.end(), {"--real-time", num(t.real_time_factor())});
+    if (o.has_on_command_loss()) a.insert(a.end(), {"--on-command-loss", to_string(o.on_command_loss())});
+    if (o.has_relax_after_s()) a.insert(a.end(), {"--relax-after", num(o.relax_after_s())});
     finish(a, o.launch());
     spec("physics", a);
   }

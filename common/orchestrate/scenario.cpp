@@ -213,6 +213,7 @@ void validate(const Scenario& s, const Check& c) {
                    std::to_string(trained_model->n_tendons()) + " (the controller commands robot_model's tendons)");
       }
     }
+    if (p.physics().has_relax_after_s()) c.non_negative(pp + "physics.relax_after_s", p.physics().relax_after_s());
     c.log_level(pp + "physics.launch", p.physics().launch());
     c.on_grid(pp + "sensing.rate_hz", p.sensing().rate_hz(), step);
     c.latency(pp + "sensing.latency_s", p.sensing().latency_s());

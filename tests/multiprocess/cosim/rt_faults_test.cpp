@@ -76,7 +76,7 @@ class RealTimeFaults : public ::testing::Test {
   }
 
   std::unique_ptr<Process> start(const std::string& exe, std::vector<std::string> extra, const std::string& tag) {
-    std::vector<std::string> argv{kBin + "/" + exe, "--domain", domain_, "--robot-id", robot_};
+    std::vector<std::string> argv{kBin + "/" + exe, "--domain", domain_, "--robot-id", robot_, "--log-level", "debug"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return std::make_unique<Process>(argv, dir_ + "/" + tag + ".log");
   }
@@ -350,7 +350,7 @@ TEST_F(KillAndRestart, EveryProcessOfARealTimeRunKilledAndRestarted) {
               rms_error(ok, 0.5, kDuration) * 1e3, rms_error(ok, kDuration - 1.5, kDuration) * 1e3);
   {
     SCOPED_TRACE("controller, relax");
-    const FaultRun r = run("controller", "controller", "relax");
+    const FaultRun r = run("controller", "controller", "relax", 1800ms);
     expect_noticed(r, "controller");
     // held from the loss until the relaxation 0.3 s later, then the minimum (0 N) until the restart
     ASSERT_FALSE(std::isnan(r.relaxed_t)) << r.physics_log;

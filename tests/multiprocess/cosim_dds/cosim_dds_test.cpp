@@ -111,6 +111,8 @@ TEST(DdsProfiles, XmlProfilesLoadAndAgreeWithTheQosInCode) {
   fdds::DomainParticipantQos pq;
   ASSERT_EQ(factory->get_participant_qos_from_profile("softloop.participant", pq), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
   EXPECT_FALSE(pq.transport().use_builtin_transports);
+  EXPECT_EQ(pq.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod,
+            default_participant_qos().wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod);
   auto* participant = factory->create_participant(1 + static_cast<int>(getpid() % 232), fdds::PARTICIPANT_QOS_DEFAULT);
   ASSERT_NE(participant, nullptr);
   auto* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);

@@ -77,6 +77,21 @@ TEST(Commands, APayloadPhaseRunsThePlantFromItsModelFile) {
   EXPECT_EQ(arg_after(track[3].argv, "--robot-model"), configs + "octopus-1section.pbtxt");   // tendon ranges
 }
 
+TEST(Commands, ThePhysicsGetsItsCommandLossPolicyOnlyWhenTheScenarioSetsIt) {
+  test::TempDir dir("commands");
+  dir.file("arm.pbtxt", "");
+  const auto s = parse_scenario(R"(
+    name: "t" robot_model: "arm.pbtxt" seed: 9 results_dir: "out" time { mode: REAL_TIME }
+    phases { name: "training" kind: TRAIN }
+    phases { name: "relaxed" kind: TRACK processes { physics { on_command_loss: RELAX relax_after_s: 0.25 } } })",
+                                "s", dir.path.string());
+  const auto train = phase_commands(s, s.phases(0), {"/bin", "/r/training", 17, "", ""});
+  EXPECT_EQ(arg_after(train[0].argv, "--on-command-loss"), "<absent>");
+  const auto track = phase_commands(s, s.phases(1), {"/bin", "/r/relaxed", 17, "/m", "/m/data.pb"});
+  EXPECT_EQ(arg_after(track[0].argv, "--on-command-loss"), "relax");
+  EXPECT_EQ(arg_after(track[0].argv, "--relax-after"), "0.25");
+}
+
 TEST(Commands, EachLawGetsTheModelItRunsOnAndItsOptions) {
   test::TempDir dir("commands-laws");
   dir.file("arm.pbtxt", "");

@@ -85,6 +85,9 @@ TEST_F(ScenarioTest, ErrorsNameTheFileFieldAndValue) {
   EXPECT_NE(error_of(R"(robot_model: "arm.pbtxt" results_dir: "o" phases { name: "a" kind: TRAIN
                         processes { physics { launch { log_level: "loud" } } } })").find("\"loud\""),
             std::string::npos);
+  EXPECT_EQ(error_of(R"(robot_model: "arm.pbtxt" results_dir: "o" phases { name: "a" kind: TRAIN
+                        processes { physics { relax_after_s: -1 } } })"),
+            "s.pbtxt: phases[0].processes.physics.relax_after_s = -1: must be a finite number >= 0");
   EXPECT_NE(error_of(R"(robot_model: "arm.pbtxt" results_dir: "o" phases { name: "a" kind: TRAIN } domain: 300)")
                 .find("domain = 300"),
             std::string::npos);
