@@ -213,8 +213,8 @@ Models make_models(const std::string& dir) {
   return m;
 }
 
-// One real-time run of physics, sensing, controller and planner (100 Hz, D = 6 s); `victim` is killed at 1.5 s of
-// wall time after the run began and restarted `restart_after` later.
+// One real-time run of physics, sensing, controller and planner (100 Hz, D = 8 s); `victim` is killed at 1.5 s of
+// wall time after the run began and restarted `restart_after` after the physics noticed it.
 struct FaultRun {
   std::string physics_log;
   std::vector<std::vector<double>> states;    // physics --out: t, x, y, z, qw..qz, T0, T1, T2, q...
@@ -224,7 +224,7 @@ struct FaultRun {
   int physics_exit = -1;
 };
 
-constexpr double kDuration = 6.0;  // [s]
+constexpr double kDuration = 8.0;  // [s]
 
 class KillAndRestart : public RealTimeFaults {
  protected:
@@ -246,7 +246,7 @@ class KillAndRestart : public RealTimeFaults {
   }
 
   FaultRun run(const std::string& tag, const std::string& victim, const std::string& policy = "hold",
-               std::chrono::milliseconds restart_after = 1300ms) {
+               std::chrono::milliseconds restart_after = 200ms) {
     std::map<std::string, std::unique_ptr<Process>> procs;
     std::map<std::string, int> incarnation;
     for (const std::string who : {"sensing", "controller", "planner"}) {
@@ -265,7 +265,7 @@ class KillAndRestart : public RealTimeFaults {
       if (await_log(*physics, victim + " (pid " + std::to_string(procs[victim]->pid()) + " on host", 5s)) {
         r.noticed_s = seconds(SteadyClock::now() - killed);
       }
-      std::this_thread::sleep_until(killed + restart_after);
+      std::this_thread::sleep_for(restart_after);
       incarnation[victim] = 2;
       procs[victim] = start("softloop-" + victim, args_of(victim, tag, 2), tag + "-" + victim + "-2");
     }
@@ -328,6 +328,7 @@ class KillAndRestart : public RealTimeFaults {
 
   // after the restart the tracking error over the last 1.5 s is back to the no-fault run's
   void expect_recovered(const FaultRun& r, const std::string& victim) {
+    EXPECT_LT(r.back_t, kDuration - 2.0) << "back too late to measure the recovery";
     const double e = rms_error(r, kDuration - 1.5, kDuration);
     const double bound = 1.5 * reference_error_ + 0.5e-3;
     EXPECT_LT(e, bound) << victim << ": no-fault " << reference_error_ << " m";
@@ -350,7 +351,7 @@ TEST_F(KillAndRestart, EveryProcessOfARealTimeRunKilledAndRestarted) {
               rms_error(ok, 0.5, kDuration) * 1e3, rms_error(ok, kDuration - 1.5, kDuration) * 1e3);
   {
     SCOPED_TRACE("controller, relax");
-    const FaultRun r = run("controller", "controller", "relax", 1800ms);
+    const FaultRun r = run("controller", "controller", "relax", 800ms);
     expect_noticed(r, "controller");
     // held from the loss until the relaxation 0.3 s later, then the minimum (0 N) until the restart
     ASSERT_FALSE(std::isnan(r.relaxed_t)) << r.physics_log;
@@ -398,7 +399,7 @@ TEST_F(KillAndRestart, TheBabblingTrainerKilledAndRestarted) {
   EXPECT_TRUE(await_log(*physics, "trainer (pid " + std::to_string(trainer->pid()) + " on host", 5s));
   const double noticed = seconds(SteadyClock::now() - killed);
   EXPECT_LT(noticed, seconds(kLease) + 0.5);
-  std::this_thread::sleep_until(killed + 1300ms);
+  std::this_thread::sleep_for(200ms);
   trainer = start("softloop-trainer", trainer_args(2), "trainer-2");
   EXPECT_EQ(physics->wait(30s), 0) << physics->log();
   EXPECT_EQ(sensing->wait(10s), 0) << sensing->log();
