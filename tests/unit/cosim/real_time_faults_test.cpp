@@ -97,7 +97,7 @@ FaultRun kill_and_restart(CommandLossPolicy policy, std::chrono::milliseconds re
   return run;
 }
 
-TEST(RealTimeFaults, HoldKeepsTheLastTensionsWhileTheControllerIsGoneAndTakesItsCommandsAgain) {
+TEST(InMemoryFaults, HoldKeepsTheLastTensionsWhileTheControllerIsGoneAndTakesItsCommandsAgain) {
   const FaultRun r = kill_and_restart(CommandLossPolicy::hold, 400ms);
   ASSERT_EQ(r.result.outcome, RunOutcome::finished) << r.result.message;
   EXPECT_EQ(r.counters.peers_lost, 1u);
@@ -121,7 +121,7 @@ TEST(RealTimeFaults, HoldKeepsTheLastTensionsWhileTheControllerIsGoneAndTakesIts
   EXPECT_EQ(other, 0);
 }
 
-TEST(RealTimeFaults, RelaxGoesToTheMinimumAfterTheTimeoutWithoutACommand) {
+TEST(InMemoryFaults, RelaxGoesToTheMinimumAfterTheTimeoutWithoutACommand) {
   const FaultRun r = kill_and_restart(CommandLossPolicy::relax, 400ms);
   ASSERT_EQ(r.result.outcome, RunOutcome::finished) << r.result.message;
   EXPECT_EQ(r.counters.peers_lost, 1u);
@@ -144,7 +144,7 @@ TEST(RealTimeFaults, RelaxGoesToTheMinimumAfterTheTimeoutWithoutACommand) {
   EXPECT_GT(second, 20);
 }
 
-TEST(RealTimeFaults, AParticipantOutlivesALostPeerAndTheLossOfThePhysicsEndsItsRun) {
+TEST(InMemoryFaults, AParticipantOutlivesALostPeerAndTheLossOfThePhysicsEndsItsRun) {
   InMemoryBus bus;
   MasterOptions mo;
   mo.duration_ns = 0;  // until stopped
@@ -185,7 +185,7 @@ TEST(RealTimeFaults, AParticipantOutlivesALostPeerAndTheLossOfThePhysicsEndsItsR
   physics.join();
 }
 
-TEST(RealTimeFaults, ALockstepParticipantThatIsLostFailsTheRunAtOnce) {
+TEST(InMemoryFaults, ALockstepParticipantThatIsLostFailsTheRunAtOnce) {
   InMemoryBus bus;
   MasterOptions mo;
   mo.participants = {"controller"};
@@ -210,7 +210,7 @@ TEST(RealTimeFaults, ALockstepParticipantThatIsLostFailsTheRunAtOnce) {
   EXPECT_NE(master_result.message.find("lost"), std::string::npos) << master_result.message;
 }
 
-TEST(RealTimeFaults, ASecondParticipantWithTheSameNameIsRefusedNamingBoth) {
+TEST(InMemoryFaults, ASecondParticipantWithTheSameNameIsRefusedNamingBoth) {
   InMemoryBus bus;
   MasterOptions mo;
   mo.participants = {"sensor"};
@@ -242,7 +242,7 @@ TEST(RealTimeFaults, ASecondParticipantWithTheSameNameIsRefusedNamingBoth) {
   EXPECT_NE(b.message.find("this one (pid"), std::string::npos) << b.message;
 }
 
-TEST(RealTimeFaults, ASecondPhysicsForTheSameRobotIsRefusedAndTheFirstRunGoesOn) {
+TEST(InMemoryFaults, ASecondPhysicsForTheSameRobotIsRefusedAndTheFirstRunGoesOn) {
   InMemoryBus bus;
   MasterOptions mo;
   mo.participants = {"sensor"};
