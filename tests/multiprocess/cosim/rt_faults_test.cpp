@@ -137,6 +137,48 @@ TEST_F(RealTimeFaults, PacingFactorsThatAreNotFiniteOrTooSlowAreRefusedNamingFla
   }
 }
 
+// In real time a participant's clean stop ends nothing: cmd goes on with its schedule, the physics integrates on,
+// both log it; a sensing started again delivers poses again (lockstep: the same SIGTERM ends the run for all).
+TEST_F(RealTimeFaults, ASigtermOfSensingInRealTimeLeavesCmdAndPhysicsRunningUntilTheEnd) {
+  std::ofstream(dir_ + "/inputs.csv") << "t,T0,T1,T2\n0,0.5,0,0\n2,0,0.5,0\n";
+  const std::string record = dir_ + "/poses.csv";
+  auto physics = start("softloop-physics", {"--model", kModel, "--participants", "sensing,cmd", "--real-time", "1",
+                                            "--duration", "4", "--timeout", "20"}, "physics");
+  auto sensing = start("softloop-sensing", {"--timeout", "20"}, "sensing-1");
+  auto cmd = start("softloop-cmd", {"--inputs", dir_ + "/inputs.csv", "--record", record, "--timeout", "20"}, "cmd");
+  ASSERT_TRUE(await_log(*physics, "roster:", 20s)) << physics->log();
+  std::this_thread::sleep_for(1000ms);
+  sensing->signal(SIGTERM);
+  EXPECT_EQ(sensing->wait(5s), 0) << sensing->log();
+  const std::string stopped = "sensing (pid " + std::to_string(sensing->pid()) + " on host";
+  EXPECT_TRUE(await_log(*physics, stopped, 3s)) << physics->log();
+  EXPECT_TRUE(await_log(*cmd, stopped, 3s)) << cmd->log();
+  EXPECT_TRUE(cmd->running()) << cmd->log();
+  auto again = start("softloop-sensing", {"--timeout", "20"}, "sensing-2");
+  EXPECT_EQ(physics->wait(20s), 0) << physics->log();
+  EXPECT_EQ(cmd->wait(10s), 0) << cmd->log();  // finished with the run, its record complete
+  EXPECT_EQ(again->wait(10s), 0) << again->log();
+  EXPECT_NE(physics->log().find("stopped: stopped at step"), std::string::npos) << physics->log();
+  EXPECT_NE(physics->log().find("is back"), std::string::npos) << physics->log();
+  // poses before the stop and from the second sensing after it
+  std::ifstream in(record);
+  std::string line;
+  std::getline(in, line);
+  double last_sample = 0;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string received, seq, sample;
+    std::getline(row, received, ',');
+    std::getline(row, seq, ',');
+    std::getline(row, sample, ',');
+    last_sample = std::stod(sample) * 1e-9;
+    ++rows;
+  }
+  EXPECT_GT(rows, 100);
+  EXPECT_GT(last_sample, 3.0);
+}
+
 // ---- duplicates ---------------------------------------------------------------------------------------------------
 
 TEST_F(RealTimeFaults, OfTwoSensingWithOneNameOneIsRefusedNamingBothAndTheRunIsExact) {
