@@ -10,13 +10,14 @@ packages=(
   libsundials-dev                                           # SUNDIALS 6.4 (ARKODE, CVODE, KINSOL)
   libprotobuf-dev protobuf-compiler                         # Protobuf 3.21
   libspdlog-dev libcli11-dev                                # logging, command lines
-  libssl-dev                                                # OpenSSL 3.0 (SHA-256 of datasets)
+  libssl-dev openssl                                        # OpenSSL 3.0: SHA-256 of datasets; DDS Security files
   libsqlite3-dev                                            # SQLite 3.40: softloop-record's files
   cyclonedds-dev cyclonedds-tools                           # Cyclone DDS 0.10 + idlc: the interoperability test
   libgtest-dev libgmock-dev libbenchmark-dev                # tests and benchmarks
   python3 python3-matplotlib                                # run plots
   docker-compose                                            # validates deploy/compose.yaml (no engine needed)
   procps                                                    # pgrep/pkill used by tests
+  iproute2                                                  # ip netns: the two-host test
   parallel                                                  # GNU parallel: runs softloop-experiment plan job lists
 )
 

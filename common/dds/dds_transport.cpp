@@ -19,12 +19,14 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <spdlog/spdlog.h>
 
 #include "dds/convert.hpp"
 #include "dds/qos.hpp"
+#include "security/security.hpp"
 
 namespace softloop::dds {
 
@@ -158,9 +160,13 @@ std::vector<std::string> loaded_files;
 
 class DdsTransport final : public cosim::Transport {
  public:
-  explicit DdsTransport(const DomainOptions& options) : domain_id_(options.domain_id) {
+  explicit DdsTransport(const DomainOptions& options)
+      : domain_id_(options.domain_id), robot_filter_(options.robot_filter) {
     if (options.domain_id < 0 || options.domain_id > 232) {
       throw std::runtime_error("--domain = " + std::to_string(options.domain_id) + ": must be in 0..232");
+    }
+    if (robot_filter_.find('\'') != std::string::npos) {
+      throw std::runtime_error("robot id \"" + robot_filter_ + "\": must not contain a quote");
     }
     load_profiles(options.profiles_file);
     // TypeObjects of every softloop type, once per process: announced with the endpoints (generic tools can
@@ -173,9 +179,17 @@ class DdsTransport final : public cosim::Transport {
       pqos = default_participant_qos();
     }
     pqos.name(options.participant_name);
+    if (!options.security_dir.empty()) {
+      security::enable(options.security_dir, pqos);
+      refusal_ = " (refused by the DDS Security permissions of --security " + options.security_dir + ")";
+    }
     participant_ = factory->create_participant(options.domain_id, pqos);
     if (!participant_) {
-      throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(options.domain_id));
+      throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(options.domain_id) +
+                               (options.security_dir.empty()
+                                    ? std::string()
+                                    : " (DDS Security refused the identity in " + options.security_dir +
+                                          ": see the log above)"));
     }
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -195,7 +209,7 @@ class DdsTransport final : public cosim::Transport {
       q = default_writer_qos(topic);
     }
     writers_[i] = publisher_->create_datawriter(topic_for(topic), q, nullptr);
-    if (!writers_[i]) throw std::runtime_error("cannot create a DataWriter for " + name_of(topic));
+    if (!writers_[i]) throw std::runtime_error("cannot create a DataWriter for " + name_of(topic) + refusal_);
     if (topic == cosim::Topic::status && q.liveliness().kind == fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS) {
       start_asserting(writers_[i], q.liveliness().announcement_period);
     }
@@ -209,8 +223,8 @@ class DdsTransport final : public cosim::Transport {
       q = default_reader_qos(topic);
     }
     listeners_[i] = std::make_unique<Listener>(topic, std::move(handler), bad_, book_);
-    readers_[i] = subscriber_->create_datareader(topic_for(topic), q, listeners_[i].get());
-    if (!readers_[i]) throw std::runtime_error("cannot create a DataReader for " + name_of(topic));
+    readers_[i] = subscriber_->create_datareader(reader_topic(topic), q, listeners_[i].get());
+    if (!readers_[i]) throw std::runtime_error("cannot create a DataReader for " + name_of(topic) + refusal_);
   }
 
   void publish(const cosim::Message& message) override {
@@ -306,6 +320,20 @@ class DdsTransport final : public cosim::Transport {
     return topics_[i];
   }
 
+  // The topic a reader of `t` reads: the topic itself, or its content-filtered view on this robot.
+  fdds::TopicDescription* reader_topic(cosim::Topic t) {
+    fdds::Topic* topic = topic_for(t);
+    if (robot_filter_.empty()) return topic;
+    // SQL filter on the key: the robot id is 1 to 31 characters without a quote (dds/cli.cpp checks it)
+    auto* filtered = participant_->create_contentfilteredtopic(name_of(t) + "/" + robot_filter_, topic,
+                                                               "robot_id = %0", {"'" + robot_filter_ + "'"});
+    if (!filtered) {
+      throw std::runtime_error("cannot create the content-filtered topic of " + name_of(t) + " for robot " +
+                               robot_filter_);
+    }
+    return filtered;
+  }
+
   // The Status writer's MANUAL_BY_TOPIC liveliness: asserted every `period` while the process lives.
   void start_asserting(fdds::DataWriter* w, const eprosima::fastrtps::Duration_t& period) {
     const auto every = std::chrono::nanoseconds(period.to_ns());
@@ -329,6 +357,8 @@ class DdsTransport final : public cosim::Transport {
   }
 
   int domain_id_;
+  std::string robot_filter_;
+  std::string refusal_;  // appended to an endpoint creation error when DDS Security is on
   std::thread asserter_;
   std::mutex assert_mutex_;
   std::condition_variable assert_wake_;

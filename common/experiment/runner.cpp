@@ -78,8 +78,10 @@ std::string duration_text(double s) {
   return b;
 }
 
+// softloop-run on the scenario; every process it starts is listed in `pids` beside the scenario (--pid-file).
 std::vector<std::string> run_argv(const RunConfig& c, const std::string& scenario_file) {
-  std::vector<std::string> argv{c.run_program, "--scenario", scenario_file};
+  std::vector<std::string> argv{c.run_program, "--scenario", scenario_file, "--pid-file",
+                                (fs::path(scenario_file).parent_path() / "pids").string()};
   if (!c.point_plots) argv.push_back("--no-plots");
   return argv;
 }
@@ -362,9 +364,8 @@ RunOutcome run_experiment(const Design& d, const RunConfig& c) {
         scenario_file = (fs::path(results) / p.scenario()).string();
         log = (fs::path(results) / p.log()).string();
       }
-      // Each softloop-run derives its private DDS domain from its own pid (orchestrate::run_domain), as every
-      // other softloop-run does: concurrent points have distinct pids, and nothing here sits next to another
-      // process' pid-derived domain.
+      // Each softloop-run chooses a free DDS domain and reserves it while it runs (orchestrate/domain.hpp), so
+      // concurrent points never share one.
       if (task.kind != Kind::evaluation) argv = run_argv(c, scenario_file);
       try {
         group.start({name, argv, log});
