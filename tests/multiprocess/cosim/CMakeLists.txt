@@ -16,6 +16,6 @@ foreach(t softloop-controller softloop-planner softloop-trainer softloop-learn)
     message(FATAL_ERROR "tests/multiprocess/cosim needs the target ${t}")
   endif()
 endforeach()
-softloop_add_test(rt_faults_test SOURCES rt_faults_test.cpp process.cpp LABELS multiprocess)
+softloop_add_test(rt_faults_test SOURCES rt_faults_test.cpp process.cpp DEPS softloop::orchestrate LABELS multiprocess)
 add_dependencies(rt_faults_test softloop-physics softloop-sensing softloop-cmd softloop-controller softloop-planner
                  softloop-trainer softloop-learn)
