@@ -15,6 +15,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(SOFTLOOP_BUILD_TESTS "Build unit, integration and multi-process tests" ON)
 option(SOFTLOOP_BUILD_BENCH "Build the benchmarks under tests/bench" ON)
 option(SOFTLOOP_NATIVE "Tune for the build machine (-march=native)" OFF)
+option(SOFTLOOP_FUZZ "Build tests/fuzz as libFuzzer targets (clang; deploy/fuzz.sh) instead of corpus smoke tests" OFF)
 
 # Warnings for the project's own code; generated code gets none (see idl/).
 set(SOFTLOOP_WARNINGS -Wall -Wextra -Wpedantic)

@@ -280,17 +280,21 @@ std::vector<std::string> axis_labels(const Axis& a) {
   return out;
 }
 
-Experiment load_experiment(const std::string& path) {
+Experiment parse_experiment(const std::string& text, const std::string& origin, const std::string& base_dir) {
   Experiment e;
   Errors errors;
   pb::TextFormat::Parser parser;
   parser.RecordErrorsTo(&errors);
-  if (!parser.ParseFromString(read_text(path, path), &e)) throw AxisError(path + ": " + errors.text);
-  if (e.scenario().empty()) throw AxisError(path + ": scenario = \"\": a base scenario file is required");
+  if (!parser.ParseFromString(text, &e)) throw AxisError(origin + ": " + errors.text);
+  if (e.scenario().empty()) throw AxisError(origin + ": scenario = \"\": a base scenario file is required");
   if (!fs::path(e.scenario()).is_absolute()) {
-    e.set_scenario(fs::absolute(fs::path(path).parent_path() / e.scenario()).lexically_normal().string());
+    e.set_scenario(fs::absolute(fs::path(base_dir) / e.scenario()).lexically_normal().string());
   }
   return e;
+}
+
+Experiment load_experiment(const std::string& path) {
+  return parse_experiment(read_text(path, path), path, fs::path(path).parent_path().string());
 }
 
 std::string short_hash(const std::string& bytes) { return learn::sha256_hex(bytes).substr(0, 16); }

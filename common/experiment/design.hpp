@@ -37,6 +37,8 @@ std::vector<std::string> axis_labels(const Axis& a);
 // Parses an experiment file; the scenario path is made relative to the file's folder. Throws AxisError
 // ("FILE: ...").
 Experiment load_experiment(const std::string& path);
+// The same from the file's text (`origin` names it in errors); the scenario path is made relative to `base_dir`.
+Experiment parse_experiment(const std::string& text, const std::string& origin, const std::string& base_dir);
 
 struct Point {
   std::string id;                                        // p0003-r1

@@ -1,0 +1,42 @@
+// Type descriptions as a recording stores them (JSON in its topics table, introspect::from_json) and the samples
+// decoded with them (softloop-record export, softloop-replay): the input is the JSON, a NUL byte, then a
+// serialized sample. A description is either refused with std::invalid_argument naming the topic, or rebuilt
+// into a DynamicType that prints as IDL, names its CSV columns and decodes (or refuses) the sample.
+
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+#include "fuzz_support.hpp"
+#include "introspect/sample_decoder.hpp"
+#include "introspect/type_description.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace softloop;
+  const auto* nul = static_cast<const std::uint8_t*>(std::memchr(data, 0, size));
+  const std::size_t json_size = nul ? static_cast<std::size_t>(nul - data) : size;
+  const std::string json = fuzz::text(data, json_size);
+  const std::vector<std::uint8_t> sample(nul ? nul + 1 : data + size, data + size);
+  introspect::TypeDescription type;
+  try {
+    type = introspect::from_json(json, "topic softloop/X");
+  } catch (const std::invalid_argument& e) {
+    fuzz::expect_names(e.what(), "topic softloop/X");
+    return 0;
+  }
+  try {
+    (void)introspect::to_idl(type);
+    (void)introspect::build(type);
+    if (type.kind() != "struct") return 0;
+    (void)introspect::column_names(type);
+    introspect::SampleDecoder decoder(type);
+    std::string robot_id;
+    std::optional<std::int64_t> sim_time;
+    (void)decoder.index(sample, robot_id, sim_time);
+    (void)decoder.decode(sample);
+  } catch (const std::invalid_argument& e) {
+    if (std::string(e.what()).empty()) std::abort();
+  }
+  return 0;
+}
