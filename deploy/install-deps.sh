@@ -14,6 +14,7 @@ packages=(
   libsqlite3-dev                                            # SQLite 3.40: softloop-record's files
   cyclonedds-dev cyclonedds-tools                           # Cyclone DDS 0.10 + idlc: the interoperability test
   libgtest-dev libgmock-dev libbenchmark-dev                # tests and benchmarks
+  clang libclang-rt-14-dev                                  # deploy/fuzz.sh: libFuzzer, ASan, UBSan (clang 14)
   python3 python3-matplotlib                                # run plots
   docker-compose                                            # validates deploy/compose.yaml (no engine needed)
   procps                                                    # pgrep/pkill used by tests

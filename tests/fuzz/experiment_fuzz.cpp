@@ -1,7 +1,8 @@
 // Experiment files (Protobuf text, idl/experiment.proto) and command-line axes as softloop-experiment reads them:
 // parsed, then every point of the grid resolved and validated (make_design, with and without --quick; the base
 // scenario path is resolved against deploy/experiments, so the shipped seeds find their scenarios). Each line
-// of the input is also tried as a --vary argument. A refusal is an AxisError naming its source.
+// of the input is also tried as a --vary argument. A refusal is an AxisError naming its source (the file, or
+// the --vary text).
 // Grids of more than 64 points are not designed (their cost is the user's choice, not a parser's).
 
 #include <cstdint>
@@ -20,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const auto axis = experiment::parse_vary(line);
       if (experiment::axis_labels(axis).empty()) std::abort();
     } catch (const experiment::AxisError& e) {
-      fuzz::expect_names(e.what(), "--vary");
+      fuzz::expect_names(e.what(), line);
     }
   }
   try {
