@@ -20,6 +20,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <spdlog/spdlog.h>
 
+#include "dds/checked_type.hpp"
 #include "dds/convert.hpp"
 #include "dds/qos.hpp"
 
@@ -41,16 +42,17 @@ template <> struct Wire<cosim::Topic::clock> { using Type = msg::Clock; using Pu
 template <> struct Wire<cosim::Topic::step_ack> { using Type = msg::StepAck; using PubSub = msg::StepAckPubSubType; };
 template <> struct Wire<cosim::Topic::status> { using Type = msg::Status; using PubSub = msg::StatusPubSubType; };
 
+// The wire type of each topic; a sample that does not decode is dropped by Fast DDS (dds/checked_type.hpp).
 fdds::TypeSupport make_type(cosim::Topic t) {
   switch (t) {
-    case cosim::Topic::robot_state: return fdds::TypeSupport(new msg::RobotStatePubSubType());
-    case cosim::Topic::pose_measurement: return fdds::TypeSupport(new msg::PoseMeasurementPubSubType());
-    case cosim::Topic::tendon_command: return fdds::TypeSupport(new msg::TendonCommandPubSubType());
-    case cosim::Topic::setpoint: return fdds::TypeSupport(new msg::SetpointPubSubType());
-    case cosim::Topic::model_update: return fdds::TypeSupport(new msg::ModelUpdatePubSubType());
-    case cosim::Topic::clock: return fdds::TypeSupport(new msg::ClockPubSubType());
-    case cosim::Topic::step_ack: return fdds::TypeSupport(new msg::StepAckPubSubType());
-    case cosim::Topic::status: return fdds::TypeSupport(new msg::StatusPubSubType());
+    case cosim::Topic::robot_state: return fdds::TypeSupport(new Checked<msg::RobotStatePubSubType>());
+    case cosim::Topic::pose_measurement: return fdds::TypeSupport(new Checked<msg::PoseMeasurementPubSubType>());
+    case cosim::Topic::tendon_command: return fdds::TypeSupport(new Checked<msg::TendonCommandPubSubType>());
+    case cosim::Topic::setpoint: return fdds::TypeSupport(new Checked<msg::SetpointPubSubType>());
+    case cosim::Topic::model_update: return fdds::TypeSupport(new Checked<msg::ModelUpdatePubSubType>());
+    case cosim::Topic::clock: return fdds::TypeSupport(new Checked<msg::ClockPubSubType>());
+    case cosim::Topic::step_ack: return fdds::TypeSupport(new Checked<msg::StepAckPubSubType>());
+    case cosim::Topic::status: return fdds::TypeSupport(new Checked<msg::StatusPubSubType>());
   }
   throw std::logic_error("unknown topic");
 }
