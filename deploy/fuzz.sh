@@ -9,11 +9,14 @@
 # fails the script; the input is kept in build-fuzz/crashes/<target>/ and the log in build-fuzz/logs/<target>.log.
 # Fixed bugs keep their input in the corpus (a regression input; the test suite's fuzz.* smoke tests run it).
 #
-# Usage: deploy/fuzz.sh [--runs N] [--jobs J] [--no-merge] [TARGET...]     (default: every target, one at a time)
+# Usage: deploy/fuzz.sh [--runs N] [--max-time S] [--jobs J] [--no-merge] [TARGET...]
+#   default: every target, one at a time, 1e6 runs each; --max-time stops a target after S seconds of fuzzing
+#   (the table then shows how many runs it reached: "short" when fewer than --runs).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${FUZZ_BUILD_DIR:-$root/build-fuzz}
 runs=1000000
+max_time=0
 jobs=1
 merge=1
 targets=()
@@ -21,8 +24,9 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --runs) runs=$2; shift 2 ;;
     --jobs) jobs=$2; shift 2 ;;
+    --max-time) max_time=$2; shift 2 ;;
     --no-merge) merge=0; shift ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -59,7 +63,7 @@ fuzz_one() {
   cp -n "$corpus_root/$t"/* "$work"/ 2>/dev/null || true
   local start end
   start=$(date +%s.%N)
-  if ! "$bin" -runs="$runs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  if ! "$bin" -runs="$runs" -max_total_time="$max_time" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
       -artifact_prefix="$build/crashes/$t/" "$work" >"$log" 2>&1; then
     echo "FAILED $t: see $log and $build/crashes/$t/" >&2
     grep -m5 -E "ERROR|runtime error|SUMMARY|deadly|uncaught|Test unit written" "$log" >&2 || true
@@ -73,12 +77,14 @@ fuzz_one() {
     "$bin" -merge=1 "$corpus_root/$t" "$work" >>"$log" 2>&1
   fi
   after=$(ls "$corpus_root/$t" | wc -l)
-  printf '%-18s %10s %9.1f %8s\n' "$t" "$execs" "$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')" "+$((after - before))"
+  local note=""
+  [ "$execs" -lt "$runs" ] && note="short"
+  printf '%-18s %10s %9.1f %8s %s\n' "$t" "$execs" "$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')" "+$((after - before))" "$note"
 }
 export -f fuzz_one
-export build corpus_root runs merge
+export build corpus_root runs max_time merge
 
-echo "$(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores; $runs runs per target"
+echo "$(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores, load average $(cut -d' ' -f1 /proc/loadavg); $runs runs per target"
 printf '%-18s %10s %9s %8s\n' target executions seconds corpus
 status=0
 printf '%s\n' "${targets[@]}" | xargs -P "$jobs" -I{} bash -c 'fuzz_one {}' || status=1
@@ -86,4 +92,4 @@ if [ $status -ne 0 ]; then
   echo "fuzz.sh: a target failed (crash, sanitizer report, leak, timeout or out of memory)" >&2
   exit 1
 fi
-echo "fuzz.sh: every target ran $runs inputs: no crash, no sanitizer report"
+echo "fuzz.sh: no crash, no sanitizer report"

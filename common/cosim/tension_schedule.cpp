@@ -74,7 +74,11 @@ TensionSchedule TensionSchedule::parse_csv(const std::string& text, const std::s
     row.line = line_no;
     const double t = number(cells[0], where, "t");
     if (t < 0) throw std::runtime_error(where + ": t = " + cells[0] + " s is negative");
-    row.t = from_seconds(t, where + ": t");
+    try {
+      row.t = from_seconds(t, where + ": t");  // [ns], within the int64 range: |t| < 9.2e9 s
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(e.what());
+    }
     if (!s.rows_.empty() && row.t <= s.rows_.back().t) {
       throw std::runtime_error(where + ": t = " + cells[0] + " s does not increase");
     }
