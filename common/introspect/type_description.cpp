@@ -1,5 +1,6 @@
 #include "introspect/type_description.hpp"
 
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 
@@ -105,7 +106,34 @@ TypeDescription describe(const t::DynamicType_ptr& type) {
   }
 }
 
-t::DynamicType_ptr build(const TypeDescription& d) {
+std::uint64_t array_elements(const TypeDescription& d) {
+  // n(array) = prod(bounds) n(element); n(struct) = sum over members; a sequence holds what its data holds
+  const auto capped = [](double n) { return n > 1e18 ? std::uint64_t{1'000'000'000'000'000'000} : static_cast<std::uint64_t>(n); };
+  if (d.kind() == "array") {
+    double n = 1.0;
+    for (const auto b : d.bounds()) n *= b;
+    return capped(n * static_cast<double>(std::max<std::uint64_t>(1, array_elements(d.element()))));
+  }
+  if (d.kind() == "struct") {
+    double n = 0.0;
+    for (const auto& m : d.members()) n += static_cast<double>(array_elements(m.type()));
+    return capped(n);
+  }
+  if (d.kind() == "sequence") return array_elements(d.element());
+  return 0;
+}
+
+void check_array_elements(const TypeDescription& d) {
+  const std::uint64_t n = array_elements(d);
+  if (n > kMaxArrayElements) {
+    throw std::invalid_argument("type " + d.name() + ": " + std::to_string(n) + " elements in fixed-size arrays, at most " +
+                                std::to_string(kMaxArrayElements) + " (a DynamicData holds every element)");
+  }
+}
+
+namespace {
+
+t::DynamicType_ptr build_type(const TypeDescription& d) {
   auto* f = t::DynamicTypeBuilderFactory::get_instance();
   if (auto p = primitive(d.kind())) return p;
   if (d.kind() == "string") return f->create_string_type(d.bounds_size() ? d.bounds(0) : t::MAX_STRING_LENGTH);
@@ -119,7 +147,7 @@ t::DynamicType_ptr build(const TypeDescription& d) {
     t::DynamicTypeBuilder_ptr b = f->create_struct_builder();
     b->set_name(d.name());
     for (const auto& m : d.members()) {
-      if (b->add_member(m.id(), m.name(), build(m.type())) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (b->add_member(m.id(), m.name(), build_type(m.type())) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
         throw std::invalid_argument("type " + d.name() + ": cannot add member " + m.name());
       }
       if (m.key()) b->apply_annotation_to_member(m.id(), t::ANNOTATION_KEY_ID, "value", "true");
@@ -128,15 +156,22 @@ t::DynamicType_ptr build(const TypeDescription& d) {
   }
   if (d.kind() == "sequence") {
     t::DynamicTypeBuilder_ptr b =
-        f->create_sequence_builder(build(d.element()), d.bounds_size() ? d.bounds(0) : t::BOUND_UNLIMITED);
+        f->create_sequence_builder(build_type(d.element()), d.bounds_size() ? d.bounds(0) : t::BOUND_UNLIMITED);
     return b->build();
   }
   if (d.kind() == "array") {
     std::vector<std::uint32_t> bounds(d.bounds().begin(), d.bounds().end());
-    t::DynamicTypeBuilder_ptr b = f->create_array_builder(build(d.element()), bounds);
+    t::DynamicTypeBuilder_ptr b = f->create_array_builder(build_type(d.element()), bounds);
     return b->build();
   }
   throw std::invalid_argument("type description: kind = \"" + d.kind() + "\": unknown");
+}
+
+}  // namespace
+
+t::DynamicType_ptr build(const TypeDescription& d) {
+  check_array_elements(d);
+  return build_type(d);
 }
 
 namespace {

@@ -6,6 +6,7 @@
 // Unions, maps, bitsets and wide strings throw std::invalid_argument naming the type.
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include <fastrtps/types/DynamicTypePtr.h>
@@ -14,7 +15,15 @@
 namespace softloop::introspect {
 
 TypeDescription describe(const eprosima::fastrtps::types::DynamicType_ptr& type);
+// Throws std::invalid_argument for a type with more than kMaxArrayElements array elements (check_array_elements).
 eprosima::fastrtps::types::DynamicType_ptr build(const TypeDescription& description);
+
+// [-] the most elements a type may hold in its fixed-size arrays, nested ones multiplied out: Fast DDS 2.9's
+// DynamicData creates every element when it is created (1 Mi float64 take about 2 s and 110 MB here).
+inline constexpr std::uint64_t kMaxArrayElements = 1u << 20;
+std::uint64_t array_elements(const TypeDescription& description);
+// Throws std::invalid_argument naming the type when it holds more than kMaxArrayElements array elements.
+void check_array_elements(const TypeDescription& description);
 
 // IDL-like text, one member per line: "struct softloop::msg::PoseMeasurement {\n  @key string<32> robot_id;\n ...}".
 std::string to_idl(const TypeDescription& description);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 
 #include "app/atomic_file.hpp"
@@ -21,8 +22,14 @@ std::vector<ExportedTopic> export_csv(const Store& store, const std::string& dir
   std::vector<ExportedTopic> out;
   for (const TopicRow& t : store.topics()) {
     if (!only.empty() && std::find(only.begin(), only.end(), t.name) == only.end()) continue;
-    const auto type = introspect::from_json(t.type_description, store.path() + ": topics.type_description of " + t.name);
-    introspect::SampleDecoder decoder(type);
+    const std::string what = store.path() + ": topics.type_description of " + t.name;
+    const auto type = introspect::from_json(t.type_description, what);
+    std::unique_ptr<introspect::SampleDecoder> decoder;
+    try {
+      decoder = std::make_unique<introspect::SampleDecoder>(type);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(what + ": " + e.what());
+    }
     ExportedTopic e{t.name, (std::filesystem::path(dir) / csv_file_name(t.name)).string()};
     app::AtomicFile file(e.file);
     std::ostream& csv = file.stream();
@@ -32,7 +39,7 @@ std::vector<ExportedTopic> export_csv(const Store& store, const std::string& dir
     store.for_each(t.id, [&](const MessageRow& m) {
       introspect::DecodedSample s;
       try {
-        s = decoder.decode(m.data);
+        s = decoder->decode(m.data);
       } catch (const std::invalid_argument&) {
         ++e.undecodable;
         return;

@@ -182,6 +182,29 @@ namespace {
 
 // A replaying writer's samples carry the key hash RawType computes through the rebuilt type: it must equal the
 // generated code's (a keyed sample without a valid key hash aborts a Fast DDS 2.9 reader).
+// Found by fuzzing: a stored or discovered type with an array of 3e8 elements made DynamicData allocate every one
+// (softloop-record export hung). Such a type is refused by name before Fast DDS builds anything.
+TEST(TypeDescription, ATypeWithTooManyArrayElementsIsRefused) {
+  TypeDescription d = discovered("softloop::msg::Setpoint");
+  EXPECT_EQ(array_elements(d), 3u);
+  Member* big = d.add_members();
+  big->set_id(9);
+  big->set_name("image");
+  big->mutable_type()->set_kind("array");
+  big->mutable_type()->add_bounds(1u << 15);
+  big->mutable_type()->add_bounds(1u << 15);
+  big->mutable_type()->mutable_element()->set_kind("octet");
+  EXPECT_EQ(array_elements(d), 3u + (1u << 30));
+  try {
+    build(d);
+    FAIL() << "built a type of 2^30 array elements";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("type softloop::msg::Setpoint: 1073741827 elements in fixed-size arrays, at most 1048576"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_THROW(SampleDecoder{d}, std::invalid_argument);
+}
+
 TEST(RawType, KeyHashOfARebuiltTypeEqualsTheGeneratedOne) {
   const auto d = from_json(to_json(discovered("softloop::msg::PoseMeasurement")), "test");
   RawType raw("softloop::msg::PoseMeasurement", true, 0, build(d));
