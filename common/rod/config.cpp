@@ -117,6 +117,12 @@ std::shared_ptr<const RodModel> build_model(const config::RodModel& c, const std
     sec.strains = std::move(strains);
     d.sections.push_back(sec);
   }
+  // n_q = sum over sections of pieces x strains; the dense M, C, K, D are n_q x n_q
+  std::size_t n_q = 0;
+  for (const auto& sec : d.sections) n_q += static_cast<std::size_t>(sec.pieces) * sec.strains.size();
+  if (n_q > kMaxCoordinates)
+    check.fail("sections", std::to_string(n_q) + " coordinates (pieces x strains, every section)",
+               "at most " + std::to_string(kMaxCoordinates) + ", the coordinates a RobotState carries (MAX_DOFS)");
 
   for (int i = 0; i < c.tendons_size(); ++i) {
     const auto& t = c.tendons(i);

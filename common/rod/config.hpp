@@ -3,12 +3,17 @@
 
 #include "rod/model.hpp"
 
+#include <cstddef>
 #include <memory>
 #include <string>
 
 namespace softloop::config { class RodModel; }
 
 namespace softloop::rod {
+
+// [-] the most generalized coordinates a model may have: MAX_DOFS of idl/softloop.idl (RobotState.q), 16 pieces of
+// six strains. Larger models are refused on load (their dense n_q x n_q matrices would take gigabytes).
+inline constexpr std::size_t kMaxCoordinates = 96;
 
 // Reads, parses and validates a model file. Throws ConfigError("FILE: FIELD = VALUE: why").
 std::shared_ptr<const RodModel> load_model(const std::string& path);

@@ -38,7 +38,7 @@ TEST(TensionSchedule, NamesTheFileLineAndValue) {
   expect_error("t,T0\n1,1\n1,2\n", "in.csv:3: t = 1 s does not increase");
   expect_error("t,T0\n-1,1\n", "in.csv:2: t = -1 s is negative");
   expect_error("t,T0\n", "in.csv: no rows");
-  // beyond the int64 nanoseconds of SimTime (found by fuzzing: it escaped as std::invalid_argument)
+  // beyond the int64 nanoseconds of SimTime (found with the fuzz target: it escaped as std::invalid_argument)
   expect_error("t,T0\n1e10,1\n", "in.csv:2: t = 1e+10: not a finite time in seconds");
 }
 

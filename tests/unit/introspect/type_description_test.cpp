@@ -182,7 +182,7 @@ namespace {
 
 // A replaying writer's samples carry the key hash RawType computes through the rebuilt type: it must equal the
 // generated code's (a keyed sample without a valid key hash aborts a Fast DDS 2.9 reader).
-// Found by fuzzing: a stored or discovered type with an array of 3e8 elements made DynamicData allocate every one
+// Found with the fuzz target: a stored or discovered type with an array of 3e8 elements made DynamicData allocate every one
 // (softloop-record export hung). Such a type is refused by name before Fast DDS builds anything.
 TEST(TypeDescription, ATypeWithTooManyArrayElementsIsRefused) {
   TypeDescription d = discovered("softloop::msg::Setpoint");

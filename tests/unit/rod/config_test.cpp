@@ -101,6 +101,9 @@ TEST(Config, RejectsBadFields) {
   expect_error(test::one_section(0.1, 0.01, 1, "", "gravity { x: nan }"), "gravity.x", "nan");
   expect_error("sections { length: 0.1 ", "parse error", "line 1");
   expect_error("sections { lenght: 0.1 }", "parse error", "lenght");
+  // found with the fuzz target: 5 sections of 1000 pieces took 4 s and 255 MB to build, more ran out of memory
+  expect_error(test::one_section(0.1, 0.01, 17, "", ""), "sections = 102 coordinates", "at most 96");
+  EXPECT_NO_THROW(parse_model(test::one_section(0.1, 0.01, 16, "", ""), "ok.pbtxt"));
 }
 
 TEST(Config, MissingFileNamesThePath) {
