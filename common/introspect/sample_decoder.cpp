@@ -90,7 +90,8 @@ bool read_prefix(const TypeDescription& type, const std::vector<std::uint8_t>& b
       off += 4;
       if (len == 0 || off + len > n) return false;
       if (want_robot && m.id() == *robot_member) {
-        robot_id.assign(reinterpret_cast<const char*>(body + off), len - 1);
+        // as Fast CDR reads a string: the last byte is dropped only when it is the NUL terminator
+        robot_id.assign(reinterpret_cast<const char*>(body + off), len - (body[off + len - 1] == 0 ? 1 : 0));
         want_robot = false;
       }
       off += len;

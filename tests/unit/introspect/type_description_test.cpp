@@ -138,6 +138,16 @@ TEST(TypeDescription, IndexFieldsReadFromTheBytesAsTheFullDecodeReadsThem) {
   EXPECT_EQ(robot, "r");
   EXPECT_EQ(sim, -5);
   EXPECT_FALSE(poses.index({0, 1, 0, 0, 9}, robot, sim));  // truncated: neither way reads it
+  // A string whose last byte is not NUL keeps every byte, as Fast CDR reads it (found with the fuzz target: the
+  // index dropped the last character, "arm0X" was recorded as robot "arm0").
+  auto bytes = serialize<msg::PoseMeasurementPubSubType>(p);
+  ASSERT_EQ(bytes[4], 2u);  // robot_id "r": length 2, 'r', NUL
+  bytes[9] = 'X';
+  ASSERT_TRUE(poses.index(bytes, robot, sim));
+  EXPECT_EQ(robot, "rX");
+  const auto fields = poses.decode(bytes).fields;
+  ASSERT_EQ(fields[0].name, "robot_id");
+  EXPECT_EQ(fields[0].text, "rX");
 }
 
 TEST(TypeDescription, NestedStructsAndSequencesOfStructs) {
