@@ -37,7 +37,7 @@ using namespace softloop;
 // then the conversion.
 template <std::size_t I, class PubSub, class Wire>
 bool decode_as(const std::uint8_t* data, std::size_t size, cosim::Message& out) {
-  dds::Checked<PubSub> type;
+  static dds::Checked<PubSub> type;  // stateless: one per type, as a DataReader holds one
   Wire sample;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
   if (size > 0) std::memcpy(payload.data, data, size);

@@ -1,7 +1,7 @@
 // Experiment files (Protobuf text, idl/experiment.proto) and command-line axes as softloop-experiment reads them:
 // parsed, then every point of the grid resolved and validated (make_design, with and without --quick; the base
 // scenario path is resolved against deploy/experiments, so the shipped seeds find their scenarios). Each line
-// of the input is also tried as a --vary argument. A refusal is an AxisError naming its source (the file, or
+// of the input without a NUL byte is also tried as a --vary argument. A refusal is an AxisError naming its source (the file, or
 // the --vary text).
 // Grids of more than 64 points are not designed (their cost is the user's choice, not a parser's).
 
@@ -17,6 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string input = fuzz::text(data, size);
   std::istringstream lines(input);
   for (std::string line; std::getline(lines, line);) {
+    if (line.find('\0') != std::string::npos) continue;  // a command-line argument holds no NUL
     try {
       const auto axis = experiment::parse_vary(line);
       if (experiment::axis_labels(axis).empty()) std::abort();
