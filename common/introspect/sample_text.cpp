@@ -157,7 +157,14 @@ DecodedSample decode(const TypeDescription& type, t::DynamicData& data) {
   if (type.kind() != "struct") throw std::invalid_argument("only struct types are decoded (kind " + type.kind() + ")");
   DecodedSample s;
   Decoder decoder;
-  s.json = decoder.composite(type, data, "", &s.fields);
+  try {
+    s.json = decoder.composite(type, data, "", &s.fields);
+  } catch (const t::ReturnCode_t::ReturnCodeValue& code) {
+    // DynamicData's value getters throw their return code (not a std::exception) when a member id or kind does
+    // not fit the data: a description whose member ids the type builder did not keep
+    throw std::invalid_argument("type " + type.name() + ": a member does not fit the data (Fast DDS return code " +
+                                std::to_string(static_cast<int>(code)) + ")");
+  }
   return s;
 }
 
