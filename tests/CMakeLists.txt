@@ -15,3 +15,5 @@ add_test(NAME tests.none_vanished
 set_tests_properties(tests.none_vanished PROPERTIES LABELS unit TIMEOUT 60)
 # The README's headline numbers as regression tests (tests/results/expected.json).
 add_subdirectory(results)
+# fuzz/                 libFuzzer targets (deploy/fuzz.sh); in this build each runs its corpus once (fuzz.*)
+add_subdirectory(fuzz)

@@ -1,6 +1,6 @@
 // Many robots on one domain: with DomainOptions::robot_filter a transport's readers read a content-filtered
 // topic, so DDS delivers only the own robot's samples to the handler (the Inbox's own check never sees another
-// robot's). Real Fast DDS in one process, on a private domain.
+// robot's). Real Fast DDS in one process, on a reserved private domain.
 #include <unistd.h>
 
 #include <atomic>
@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "dds/dds_transport.hpp"
+#include "orchestrate/domain.hpp"
 
 using namespace softloop;
 
@@ -52,7 +53,7 @@ bool wait_for(const std::function<bool()>& done, std::chrono::seconds limit) {
 }  // namespace
 
 TEST(DdsRobotFilter, EachReaderGetsOnlyItsOwnRobotsSamples) {
-  const int domain = 1 + static_cast<int>((getpid() + 101) % 232);
+  const int domain = static_cast<int>(orchestrate::choose_and_reserve_domain(getpid(), {}));  // free, reserved
   Received arm0, arm1, all;
   auto r0 = reader(domain, "arm0", arm0);
   auto r1 = reader(domain, "arm1", arm1);
@@ -83,7 +84,7 @@ TEST(DdsRobotFilter, EachReaderGetsOnlyItsOwnRobotsSamples) {
 
 TEST(DdsRobotFilter, RefusesARobotIdWithAQuote) {
   dds::DomainOptions d;
-  d.domain_id = 1 + static_cast<int>((getpid() + 102) % 232);
+  d.domain_id = 1;  // refused before any participant is made
   d.robot_filter = "arm'0";
   try {
     dds::make_transport(d);
