@@ -12,11 +12,17 @@ namespace softloop::dds {
 namespace {
 using std::chrono::steady_clock;
 constexpr const char* kRobot = "ping";
+
+// The ping's samples carry their own robot id: its readers filter on that, not on the service's --robot-id.
+DomainOptions own_robot(DomainOptions domain) {
+  domain.robot_filter = kRobot;
+  return domain;
+}
 constexpr int kWarmup = 50;
 }  // namespace
 
 int run_echo(const DomainOptions& domain, int count, const std::function<bool()>& stop_requested) {
-  auto t = make_transport(domain);
+  auto t = make_transport(own_robot(domain));
   cosim::Inbox inbox(kRobot);
   t->advertise(cosim::Topic::step_ack);
   const cosim::Topic subs[] = {cosim::Topic::clock};
@@ -49,7 +55,7 @@ int run_echo(const DomainOptions& domain, int count, const std::function<bool()>
 }
 
 PingResult ping(const DomainOptions& domain, int count) {
-  auto t = make_transport(domain);
+  auto t = make_transport(own_robot(domain));
   cosim::Inbox inbox(kRobot);
   t->advertise(cosim::Topic::clock);
   const cosim::Topic subs[] = {cosim::Topic::step_ack};
