@@ -51,11 +51,7 @@ ClockMaster::ClockMaster(std::unique_ptr<Transport> transport, MasterOptions opt
   if (options_.timeout.count() <= 0) throw std::invalid_argument("timeout: must be positive");
   identity_ = new_identity();
   created_ = steady_clock::now();
-  Status self;
-  self.robot_id = options_.robot_id;
-  self.participant = options_.name;
-  stamp(self, identity_);
-  inbox_.peers.set_self(self);
+  inbox_.peers.set_self(self_status(options_.robot_id, options_.name, identity_));
   transport_->advertise(Topic::robot_state);
   transport_->advertise(Topic::clock);
   transport_->advertise(Topic::status);

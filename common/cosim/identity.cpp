@@ -29,6 +29,14 @@ void stamp(Status& status, const Identity& id) {
   status.started_ns = id.started_ns;
 }
 
+Status self_status(const std::string& robot_id, const std::string& name, const Identity& id) {
+  Status s;
+  s.robot_id = robot_id;
+  s.participant = name;
+  stamp(s, id);
+  return s;
+}
+
 std::string describe(const Status& s) {
   const std::time_t secs = static_cast<std::time_t>(s.started_ns / 1'000'000'000);
   std::tm tm{};

@@ -21,6 +21,8 @@ struct Identity {
 Identity new_identity();
 // Copies `id` into the identity fields of `status`.
 void stamp(Status& status, const Identity& id);
+// The Status a participant knows itself by (for the peer tracker): its robot, its name and `id`.
+Status self_status(const std::string& robot_id, const std::string& name, const Identity& id);
 // "pid 4711 on host lab3, started 20:14:03.120 UTC"
 std::string describe(const Status& status);
 // Of two processes with one name, the one that stays: the earlier start, ties broken by host, pid, instance.

@@ -111,11 +111,7 @@ LockstepParticipant::LockstepParticipant(std::unique_ptr<Transport> transport, P
   for (const DataTopic t : options_.outputs) outputs_ |= mask_of(t);
   identity_ = new_identity();
   created_ = steady_clock::now();
-  Status self;
-  self.robot_id = options_.robot_id;
-  self.participant = options_.name;
-  stamp(self, identity_);
-  inbox_.peers.set_self(self);
+  inbox_.peers.set_self(self_status(options_.robot_id, options_.name, identity_));
   transport_->advertise(Topic::status);
   transport_->advertise(Topic::step_ack);
   for (const DataTopic t : options_.outputs) transport_->advertise(static_cast<Topic>(t));

@@ -45,11 +45,4 @@ void enable(const std::string& dir, eprosima::fastdds::dds::DomainParticipantQos
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
-bool enabled(const eprosima::fastdds::dds::DomainParticipantQos& qos) {
-  for (const auto& property : qos.properties().properties()) {
-    if (property.name() == "dds.sec.auth.plugin") return true;
-  }
-  return false;
-}
-
 }  // namespace softloop::security

@@ -27,7 +27,4 @@ void check_identity(const std::string& dir);
 // (Fast DDS itself only logs and refuses to create the participant).
 void enable(const std::string& dir, eprosima::fastdds::dds::DomainParticipantQos& qos);
 
-// True if `qos` has the security plugins set (for error messages: "... refused by DDS Security?").
-bool enabled(const eprosima::fastdds::dds::DomainParticipantQos& qos);
-
 }  // namespace softloop::security
