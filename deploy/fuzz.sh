@@ -43,7 +43,7 @@ done
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-    -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O0 -gline-tables-only" \
+    -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" \
     -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link $sanitize -include $root/tests/fuzz/clang_prelude.hpp" -DCMAKE_EXE_LINKER_FLAGS="$sanitize" \
     -DSOFTLOOP_FUZZ=ON -DSOFTLOOP_BUILD_BENCH=OFF >/dev/null
 else

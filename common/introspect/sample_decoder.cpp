@@ -25,6 +25,7 @@ struct SampleDecoder::Impl {
 SampleDecoder::SampleDecoder(const TypeDescription& type) : type_(type) {
   if (type.kind() != "struct") throw std::invalid_argument("type " + type.name() + ": only structs can be decoded");
   impl_ = std::make_unique<Impl>(build(type));
+  if (!impl_->data) throw std::invalid_argument("type " + type.name() + ": Fast DDS cannot make a sample of it");
   for (const auto& m : type.members()) {
     if (m.name() == "robot_id" && m.type().kind() == "string") impl_->robot_id = m.id();
     if ((m.name() == "sim_time_ns" || (m.name() == "sample_time_ns" && !impl_->sim_time)) && m.type().kind() == "int64") {

@@ -133,15 +133,25 @@ void check_array_elements(const TypeDescription& d) {
 
 namespace {
 
+// Fast DDS's builders return a null builder or type, with only a log line, for a description it finds
+// inconsistent (e.g. a type name that is not an IDL identifier): refuse it by name rather than hand a null type on.
+t::DynamicType_ptr checked(t::DynamicType_ptr type, const TypeDescription& d) {
+  if (!type) throw std::invalid_argument("type " + d.name() + " (" + d.kind() + "): Fast DDS cannot build it from this description");
+  return type;
+}
+t::DynamicType_ptr built(const t::DynamicTypeBuilder_ptr& b, const TypeDescription& d) {
+  return checked(b ? b->build() : t::DynamicType_ptr(), d);
+}
+
 t::DynamicType_ptr build_type(const TypeDescription& d) {
   auto* f = t::DynamicTypeBuilderFactory::get_instance();
   if (auto p = primitive(d.kind())) return p;
-  if (d.kind() == "string") return f->create_string_type(d.bounds_size() ? d.bounds(0) : t::MAX_STRING_LENGTH);
+  if (d.kind() == "string") return checked(f->create_string_type(d.bounds_size() ? d.bounds(0) : t::MAX_STRING_LENGTH), d);
   if (d.kind() == "enum") {
     t::DynamicTypeBuilder_ptr b = f->create_enum_builder();
     b->set_name(d.name());
     for (const auto& e : d.enumerators()) b->add_empty_member(e.value(), e.name());
-    return b->build();
+    return built(b, d);
   }
   if (d.kind() == "struct") {
     t::DynamicTypeBuilder_ptr b = f->create_struct_builder();
@@ -152,17 +162,17 @@ t::DynamicType_ptr build_type(const TypeDescription& d) {
       }
       if (m.key()) b->apply_annotation_to_member(m.id(), t::ANNOTATION_KEY_ID, "value", "true");
     }
-    return b->build();
+    return built(b, d);
   }
   if (d.kind() == "sequence") {
     t::DynamicTypeBuilder_ptr b =
         f->create_sequence_builder(build_type(d.element()), d.bounds_size() ? d.bounds(0) : t::BOUND_UNLIMITED);
-    return b->build();
+    return built(b, d);
   }
   if (d.kind() == "array") {
     std::vector<std::uint32_t> bounds(d.bounds().begin(), d.bounds().end());
     t::DynamicTypeBuilder_ptr b = f->create_array_builder(build_type(d.element()), bounds);
-    return b->build();
+    return built(b, d);
   }
   throw std::invalid_argument("type description: kind = \"" + d.kind() + "\": unknown");
 }

@@ -88,10 +88,12 @@ Dataset parse_dataset(const std::string& bytes, const std::string& what) {
   const long n = m.n_samples(), nt = m.n_tendons();
   if (nt < 1) fail(what, "n_tendons", std::to_string(nt), "must be >= 1");
   if (n < 2) fail(what, "n_samples", std::to_string(n), "must be >= 2");
-  if (m.tension_size() != n * nt)
-    fail(what, "tension", std::to_string(m.tension_size()) + " values", "expected n_samples x n_tendons = " + std::to_string(n * nt) + " (truncated?)");
+  // tip_position first: it bounds n (a repeated field holds < 2^31 values), so that n x n_tendons (< 2^32) cannot
+  // overflow
   if (m.tip_position_size() != n * 3)
     fail(what, "tip_position", std::to_string(m.tip_position_size()) + " values", "expected n_samples x 3 = " + std::to_string(n * 3) + " (truncated?)");
+  if (m.tension_size() != n * nt)
+    fail(what, "tension", std::to_string(m.tension_size()) + " values", "expected n_samples x n_tendons = " + std::to_string(n * nt) + " (truncated?)");
   if (m.tension_min_size() != nt || m.tension_max_size() != nt)
     fail(what, "tension_min/tension_max", std::to_string(m.tension_min_size()) + "/" + std::to_string(m.tension_max_size()) + " values",
          "expected n_tendons = " + std::to_string(nt));

@@ -215,6 +215,21 @@ TEST(TypeDescription, ATypeWithTooManyArrayElementsIsRefused) {
   EXPECT_THROW(SampleDecoder{d}, std::invalid_argument);
 }
 
+// Found by libFuzzer (corpus: regression-type-name-not-an-identifier.bin): Fast DDS's builder returns a null
+// type, with only a log line, for a struct whose name is not an IDL identifier; the decoder then dereferenced it.
+TEST(TypeDescription, ATypeFastDdsCannotBuildIsRefusedByName) {
+  TypeDescription d = discovered("softloop::msg::StepAck");
+  d.set_name("so$tloop::msg::StepAck");
+  try {
+    build(d);
+    FAIL() << "built a type named " << d.name();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("type so$tloop::msg::StepAck (struct): Fast DDS cannot build it"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(SampleDecoder{d}, std::invalid_argument);
+}
+
 TEST(RawType, KeyHashOfARebuiltTypeEqualsTheGeneratedOne) {
   const auto d = from_json(to_json(discovered("softloop::msg::PoseMeasurement")), "test");
   RawType raw("softloop::msg::PoseMeasurement", true, 0, build(d));

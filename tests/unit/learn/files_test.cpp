@@ -102,6 +102,14 @@ TEST_F(Files, BadDatasetsAreRefused) {
   EXPECT_NE(error_of([&] { load_dataset(path("m.pb")); }).find("m.pb: "), std::string::npos);
 }
 
+// Found by libFuzzer (corpus: regression-sample-count-overflow.bin): n_samples x n_tendons of two uint32 counts
+// near 2^32 overflowed the signed product (undefined behaviour) before the size check.
+TEST_F(Files, HugeSampleAndTendonCountsAreRefusedWithoutOverflow) {
+  const std::string bytes("\x08\x01\x18\xcd\xc9\xf7\xa8\x28\x20\xfd\xfd\xfd\xfd\xff\xff\xff\xff\x28", 18);
+  const std::string e = error_of([&] { parse_dataset(bytes, "counts.pb"); });
+  EXPECT_NE(e.find("counts.pb: tip_position = 0 values: expected n_samples x 3"), std::string::npos) << e;
+}
+
 // Issue 14, finding 5: a value the file's own ranges exclude is refused, naming the file, the sample, the tendon
 // and the value (a dataset with flipped bytes used to load with a tension of -1.64 N in a 0-3 N dataset).
 TEST_F(Files, DatasetValuesOutsideTheRangesTheFileDeclaresAreRefused) {
