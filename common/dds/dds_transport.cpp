@@ -27,6 +27,7 @@
 #include "dds/checked_type.hpp"
 #include "dds/convert.hpp"
 #include "dds/qos.hpp"
+#include "dds/robot_filter.hpp"
 #include "security/security.hpp"
 
 namespace softloop::dds {
@@ -193,6 +194,11 @@ class DdsTransport final : public cosim::Transport {
                                     : " (DDS Security refused the identity in " + options.security_dir +
                                           ": see the log above)"));
     }
+    if (participant_->register_content_filter_factory(kRobotFilterClass, &RobotFilterFactory::instance()) !=
+        ReturnCode_t::RETCODE_OK) {
+      close();
+      throw std::runtime_error("cannot register the robot filter on domain " + std::to_string(domain_id_));
+    }
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (!publisher_ || !subscriber_) {
@@ -326,9 +332,10 @@ class DdsTransport final : public cosim::Transport {
   fdds::TopicDescription* reader_topic(cosim::Topic t) {
     fdds::Topic* topic = topic_for(t);
     if (robot_filter_.empty()) return topic;
-    // SQL filter on the key: the robot id is 1 to 31 characters without a quote (dds/cli.cpp checks it)
+    // the robot id is 1 to 31 characters without a quote (dds/cli.cpp checks it); dds/robot_filter.hpp
     auto* filtered = participant_->create_contentfilteredtopic(name_of(t) + "/" + robot_filter_, topic,
-                                                               "robot_id = %0", {"'" + robot_filter_ + "'"});
+                                                               kRobotFilterExpression, {"'" + robot_filter_ + "'"},
+                                                               kRobotFilterClass);
     if (!filtered) {
       throw std::runtime_error("cannot create the content-filtered topic of " + name_of(t) + " for robot " +
                                robot_filter_);

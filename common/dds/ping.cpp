@@ -13,9 +13,10 @@ namespace {
 using std::chrono::steady_clock;
 constexpr const char* kRobot = "ping";
 
-// The ping's samples carry their own robot id: its readers filter on that, not on the service's --robot-id.
+// The ping's samples carry their own robot id: where the caller's readers filter on a robot (the services'
+// --robot-id), the ping's filter on that id instead; an unfiltered caller pings unfiltered.
 DomainOptions own_robot(DomainOptions domain) {
-  domain.robot_filter = kRobot;
+  if (!domain.robot_filter.empty()) domain.robot_filter = kRobot;
   return domain;
 }
 constexpr int kWarmup = 50;

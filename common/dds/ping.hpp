@@ -2,7 +2,9 @@
 // The transport floor: the one-way latency of a lockstep hop, measured by ping-pong between two processes over
 // the Transport as the lockstep uses it (same QoS; each side waits on its Inbox in its own thread and answers
 // from there). The pinger publishes Clock(k); the echo answers StepAck(k); one way = round trip / 2.
-// Both sides use the robot id "ping", which no softloop process serves, so a run on the same domain ignores them.
+// Both sides use the robot id "ping", which no softloop process serves, so a run on the same domain ignores them;
+// with DomainOptions::robot_filter set (to any robot) their readers filter on "ping", as a service's readers
+// filter on its robot, and without it they do not filter.
 
 #include <functional>
 

@@ -9,6 +9,8 @@
 //     --steps macro steps of 10 ms. Overhead per step = (wall - plant) / steps.
 //  3. Ratio = overhead per step / (hops per step x one-way latency), where hops per step is the length of the
 //     longest chain of messages a macro step waits for (cosim::critical_path_hops).
+// Every reader filters on robot_id (a DDS content-filtered topic) as the services' --robot-id makes them do;
+// --no-robot-filter measures both the floor and the lockstep without the filter.
 // The last stdout line is JSON: one_way_latency_us, hops_per_step, overhead_per_step_us, overhead_ratio, ...
 #include <signal.h>
 #include <sys/prctl.h>
@@ -41,6 +43,7 @@ struct Options {
   int pings = 2000;
   int steps = 2000;
   std::string profiles;
+  bool robot_filter = true;    // readers filter on robot_id (DDS content filter), as the services' --robot-id does
 };
 
 dds::DomainOptions domain_options(const Options& o, const std::string& name) {
@@ -48,6 +51,7 @@ dds::DomainOptions domain_options(const Options& o, const std::string& name) {
   d.domain_id = o.domain;
   d.profiles_file = o.profiles;
   d.participant_name = name;
+  if (o.robot_filter) d.robot_filter = "arm0";
   return d;
 }
 
@@ -122,6 +126,7 @@ class Child {
       const std::string d = std::to_string(o.domain), n = std::to_string(o.pings);
       std::vector<std::string> args{"/proc/self/exe", "--role", role, "--domain", d, "--pings", n};
       if (!o.profiles.empty()) args.insert(args.end(), {"--dds-profiles", o.profiles});
+      if (!o.robot_filter) args.emplace_back("--no-robot-filter");
       std::vector<char*> argv;
       for (auto& a : args) argv.push_back(a.data());
       argv.push_back(nullptr);
@@ -196,6 +201,8 @@ int main(int argc, char** argv) {
   cli.add_option("--pings", o.pings, "round trips measured for the floor")->check(CLI::Range(200, 1'000'000));
   cli.add_option("--steps", o.steps, "macro steps of the lockstep run")->check(CLI::Range(100, 10'000'000));
   cli.add_option("--dds-profiles", o.profiles, "Fast DDS XML profiles (e.g. to change the transport)");
+  cli.add_flag("!--no-robot-filter", o.robot_filter,
+               "readers take every robot's samples (default: a content filter on robot_id, as the services use)");
   CLI11_PARSE(cli, argc, argv);
   app::install_stop_handlers();
   spdlog::set_level(spdlog::level::warn);
@@ -215,9 +222,9 @@ int main(int argc, char** argv) {
     std::printf(
         "{\"one_way_latency_us\": %.2f, \"one_way_latency_p99_us\": %.2f, \"hops_per_step\": %d, "
         "\"overhead_per_step_us\": %.2f, \"overhead_ratio\": %.3f, \"steps\": %llu, \"wall_s\": %.4f, "
-        "\"plant_s\": %.4f}\n",
+        "\"plant_s\": %.4f, \"robot_filter\": %s}\n",
         ping.one_way_p50_us, ping.one_way_p99_us, l.hops, overhead_us, ratio, static_cast<unsigned long long>(l.steps), l.wall_s,
-        l.plant_s);
+        l.plant_s, o.robot_filter ? "true" : "false");
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cosim_bench: %s\n", e.what());
