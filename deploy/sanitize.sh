@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # deploy/test.sh --sanitize: every unit, integration and multi-process test under AddressSanitizer and
-# UndefinedBehaviorSanitizer (GCC, RelWithDebInfo, every UBSan check fatal) in its own build folder, build-asan/
+# UndefinedBehaviorSanitizer (GCC, -O1 -g1, every UBSan check fatal) in its own build folder, build-asan/
 # (BUILD_DIR overrides). Leaks are reported, except those of third-party libraries listed in
 # deploy/sanitizers/lsan.supp. The benchmarks are not built. Extra arguments go to ctest.
 set -euo pipefail
@@ -9,7 +9,9 @@ build=${BUILD_DIR:-$root/build-asan}
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 if [ ! -f "$build/CMakeCache.txt" ]; then
   "$root/deploy/install-deps.sh"
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$sanitize" \
+  # -O1 (as ASan's documentation advises) with line tables (-g1) for the reports: quicker to build than -O2 -g
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+    -DCMAKE_CXX_FLAGS="$sanitize" \
     -DCMAKE_EXE_LINKER_FLAGS="$sanitize" -DCMAKE_SHARED_LINKER_FLAGS="$sanitize" -DSOFTLOOP_BUILD_BENCH=OFF >/dev/null
 fi
 BUILD_DIR=$build "$root/deploy/build.sh"

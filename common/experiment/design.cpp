@@ -259,6 +259,7 @@ Axis parse_vary(const std::string& text) {
     if (p.empty()) throw AxisError("--vary " + text + ": empty path in " + a.path);
     axis.add_paths(p);
   }
+  if (a.value.empty()) throw AxisError("--vary " + text + ": no value after = (write PATH=V1,V2,...)");
   for (const auto& v : split(a.value, ',')) {
     if (v.empty()) throw AxisError("--vary " + text + ": empty value (write PATH=V1,V2,...)");
     axis.add_values(v);

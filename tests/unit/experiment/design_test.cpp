@@ -65,6 +65,9 @@ TEST(Vary, ParsesPathsValuesAndFactors) {
   EXPECT_THROW(parse_vary("=1,2"), AxisError);
   EXPECT_THROW(parse_vary("a.b=1,,2"), AxisError);
   EXPECT_THROW(parse_vary("a+=1"), AxisError);
+  // found by libFuzzer (corpus: regression-vary-without-value.bin): an axis of no values was accepted
+  EXPECT_THROW(parse_vary("defaults.controller.latency_s="), AxisError);
+  EXPECT_THROW(parse_vary("model.sections.0.material.density*="), AxisError);
 }
 
 TEST_F(DesignTest, DefaultsPathSetsEveryPhaseThatDoesNotOverrideIt) {
