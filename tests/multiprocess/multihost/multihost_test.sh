@@ -4,9 +4,8 @@
 # with addresses 10.213.P.1 and 10.213.P.2 that exist only inside them, and a multicast route for DDS discovery),
 # the UDP-only profiles of deploy/dds/softloop-profiles.xml: physics and sensing on A, softloop-cmd on B. The
 # recorded poses and the physics' states must equal, byte for byte, those of the same run on this host alone.
-# MULTIHOST_SERVER=1 also runs the compose bridge profile's setup (fast-discovery-server on A, every participant its
-# client through ROS_DISCOVERY_SERVER); with Fast DDS 2.9.1 softloop's participants do not discover each other
-# that way yet (README, "More than one host"), so it is not part of the default run.
+# Then the same across the two hosts with the compose bridge profile's setup instead of multicast: no multicast
+# route, softloop-discovery on A, every participant its client through ROS_DISCOVERY_SERVER=10.213.P.1:11811.
 # Needs root for `ip netns` (exit 77, reported by ctest as skipped with this script's message, when not root).
 set -u
 src=$1 bin=$2
@@ -61,13 +60,17 @@ run() {  # $1 = name, $2 = simple (multicast discovery) or server (clients of th
 }
 
 run simple simple
-if [ "${MULTIHOST_SERVER:-0}" = 1 ]; then
-  ip netns exec "$a" fast-discovery-server -i 0 -l "$net.1" -p 11811 >"$dir/discovery.log" 2>&1 &
-  server=$!
-  pids+=($server)
-  run server server
-  kill -INT "$server"; wait "$server" 2>/dev/null
-fi
+for n in "$a" "$b"; do
+  ip -n "$n" route del 224.0.0.0/4 dev "veth$n" || fail "cannot remove the multicast route in $n"
+done
+ip netns exec "$a" "$bin/softloop-discovery" --address "$net.1" --port 11811 >"$dir/discovery.log" 2>&1 &
+server=$!
+pids+=($server)
+run server server
+kill -INT "$server"
+wait "$server" || fail "softloop-discovery exited $?"
+clients=$(grep -c "joined" "$dir/discovery.log")
+[ "$clients" -ge 3 ] || fail "the discovery server saw $clients clients join, not 3"
 # the reference on this host, on a private domain (domain 0 here could meet a user's running system)
 run_local() {
   local d
@@ -86,7 +89,6 @@ run_local
 for f in states poses; do
   [ -s "$dir/local.$f.csv" ] || fail "no $f on this host"
   cmp -s "$dir/simple.$f.csv" "$dir/local.$f.csv" || fail "$f across two hosts differ from this host alone"
-  [ "${MULTIHOST_SERVER:-0}" = 1 ] || continue
   cmp -s "$dir/server.$f.csv" "$dir/local.$f.csv" || fail "$f through the discovery server differ from this host alone"
 done
 ip netns del "$a" && ip netns del "$b" || fail "cannot remove the namespaces"
@@ -94,4 +96,5 @@ ip netns list | grep -q "sl[AB]$tag\b" && fail "namespaces left behind"
 printf '%s multihost-test\n' "${pids[@]}" >"$dir/pids"
 left=$(cleanup_problems "$dir/pids" "$dir/shm-before")
 [ -z "$left" ] || fail "$left"
-echo "multihost: physics + sensing on $net.1, cmd on $net.2: $(wc -l <"$dir/local.poses.csv") poses and the states identical to one host"
+echo "multihost: physics + sensing on $net.1, cmd on $net.2, multicast discovery and then softloop-discovery" \
+  "($clients clients): $(wc -l <"$dir/local.poses.csv") poses and the states identical to one host"
