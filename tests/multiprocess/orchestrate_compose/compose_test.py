@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """Usage: compose_test.py SOFTLOOP_RUN SOURCE_DIR DOCKER_COMPOSE
 
-The services of deploy/compose.yaml (both profiles, as docker-compose resolves them) must start exactly the
-processes of softloop-run's default scenario with the same command lines, in the image's layout (source at
-/softloop, binaries in /softloop/build/bin, results in /results, domain 0)."""
+deploy/compose.yaml is deploy/compose-generate.py's output for softloop-run's default scenario, and its services
+(both profiles, as docker-compose resolves them) start exactly the processes of that scenario with the same
+command lines, in the image's layout (source at /softloop, binaries in /softloop/build/bin, results in /results,
+domain 0)."""
 import shlex
 import subprocess
 import sys
@@ -23,12 +24,19 @@ if not expected:
     sys.exit("softloop-run --print-commands printed nothing")
 
 failures = []
+generated = subprocess.run(
+    ["/usr/bin/python3", f"{root}/deploy/compose-generate.py", run, f"{root}/deploy/scenarios/default.pbtxt"],
+    check=True, capture_output=True, text=True).stdout
+with open(f"{root}/deploy/compose.yaml") as f:
+    if f.read() != generated:
+        failures.append("deploy/compose.yaml differs from `deploy/compose-generate.py build/bin/softloop-run "
+                        "deploy/scenarios/default.pbtxt` (regenerate it)")
 for profile, prefix in (("host", ""), ("bridge", "bridge-")):
     config = subprocess.run([compose, "-f", f"{root}/deploy/compose.yaml", "--profile", profile, "config"],
                             check=True, capture_output=True, text=True).stdout
     services = yaml.safe_load(config)["services"]
     ours = {name[len(prefix):]: s for name, s in services.items()
-            if name.startswith(prefix) and profile in s.get("profiles", []) and name != "discovery"}
+            if name.startswith(prefix) and profile in s.get("profiles", []) and name not in ("discovery", "results")}
     if set(ours) != set(expected):
         failures.append(f"{profile}: services {sorted(ours)} != processes {sorted(expected)}")
         continue
@@ -40,8 +48,10 @@ for profile, prefix in (("host", ""), ("bridge", "bridge-")):
             failures.append(f"host: {name} lacks network_mode: host and ipc: host")
         if profile == "bridge" and "ROS_DISCOVERY_SERVER" not in s.get("environment", {}):
             failures.append(f"bridge: {prefix}{name} has no discovery server")
-    if profile == "bridge" and "discovery" not in services:
-        failures.append("bridge: no discovery service")
+    if profile == "bridge" and "softloop-discovery" not in " ".join(services.get("discovery", {}).get("command", [])):
+        failures.append("bridge: no softloop-discovery service")
+    if "results" not in services:
+        failures.append(f"{profile}: no results service (it makes the phase folders)")
 if failures:
     sys.exit("\n".join(failures))
 print(f"compose: {len(expected)} services per profile match softloop-run --print-commands")
