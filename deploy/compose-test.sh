@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Usage: deploy/compose-test.sh [BUILD_DIR]      (default build/; ctest -R compose.run runs it with --if-enabled)
-# docker-compose for real: deploy/scenarios/compose-check.pbtxt (20 s babbling and training, then one path closed
-# loop) as compose services, on the host network and on a bridge network through softloop-discovery, each run
-# against a local softloop-run of the same scenario: lockstep, so every state, command, tracking row and model file
-# must be identical, byte for byte (a model file but for the training's wall time in it).
+# Usage: deploy/compose-test.sh [--scenario FILE] [BUILD_DIR]   (default build/; ctest -R compose.run: --if-enabled)
+# docker-compose for real: a scenario's processes as compose services, on the host network and on a bridge network
+# through softloop-discovery, each run against a local softloop-run of the same scenario: lockstep, so every state,
+# command, tracking row and model file must be identical, byte for byte (a model file but for the training's wall
+# time in it). Default scenario deploy/scenarios/compose-check.pbtxt (20 s babbling and training, then one path
+# closed loop); deploy/compose.yaml is the compose file of deploy/scenarios/default.pbtxt.
 #   1. Docker: uses the running daemon, or starts dockerd and stops it at the end.
 #   2. Base image debian:12: made with debootstrap (minbase bookworm) when missing (no registry is needed).
 #   3. Image: deploy/Dockerfile.runtime over this build's build/bin (same Debian 12), tagged softloop:compose-test.
@@ -22,6 +23,11 @@ if [ "${1:-}" = "--if-enabled" ]; then
     exit 77
   fi
 fi
+scenario=$root/deploy/scenarios/compose-check.pbtxt
+if [ "${1:-}" = "--scenario" ]; then
+  scenario=$(realpath "$2") || exit 1
+  shift 2
+fi
 build=$(cd "${1:-$root/build}" && pwd) || exit 1
 bin=$build/bin
 skip() { echo "compose-test: SKIPPED: $*" >&2; exit 77; }
@@ -38,7 +44,6 @@ t0=$(date +%s)
 work=$(mktemp -d /tmp/softloop-compose-XXXXXX)
 project=softloop-test-$$
 image=softloop:compose-test
-scenario=$root/deploy/scenarios/compose-check.pbtxt
 daemon_pid=""
 compose_for() { echo docker-compose -p "$project-$1" -f "$work/compose.yaml" --project-directory "$root/deploy" --profile "$1"; }
 cleanup() {

@@ -17,6 +17,7 @@ packages=(
   clang libclang-rt-14-dev                                  # deploy/fuzz.sh: libFuzzer, ASan, UBSan (clang 14)
   python3 python3-matplotlib                                # run plots
   docker-compose                                            # validates deploy/compose.yaml (no engine needed)
+  docker.io debootstrap                                     # deploy/compose-test.sh: the engine; the base image debian:12
   procps                                                    # pgrep/pkill used by tests
   iproute2                                                  # ip netns: the two-host test
   parallel                                                  # GNU parallel: runs softloop-experiment plan job lists
