@@ -1,5 +1,6 @@
-# The one softloop image used by every service of deploy/compose.yaml: Debian 12, the dependencies from the same
-# deploy/install-deps.sh as a bare machine, and a Release build of the executables (no tests, no benchmarks).
+# The reproducible softloop image (deploy/compose.yaml's default, softloop:latest): Debian 12, the dependencies from
+# the same deploy/install-deps.sh as a bare machine, and a Release build of the executables (no tests, no
+# benchmarks); about 11 min here. deploy/Dockerfile.runtime is the quick one, over a host build.
 #   docker build -f deploy/Dockerfile -t softloop:latest .
 FROM debian:12
 
