@@ -487,6 +487,14 @@ void Simulator::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot
   impl_->fresh_step_size = true;
 }
 
+bool Simulator::right_hand_side(const Eigen::VectorXd& y, Eigen::VectorXd& y_dot) {
+  if (y.size() != impl_->n_state)
+    throw std::invalid_argument("right_hand_side: y has " + std::to_string(y.size()) + " entries, the state " +
+                                std::to_string(impl_->n_state));
+  y_dot.resize(impl_->n_state);
+  return impl_->rhs(y, y_dot);
+}
+
 double Simulator::time() const { return impl_->t; }
 const Eigen::VectorXd& Simulator::q() const { return impl_->q; }
 Eigen::VectorXd Simulator::q_dot() const { return impl_->q_dot; }

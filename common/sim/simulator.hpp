@@ -105,6 +105,13 @@ class Simulator {
   // Sets the state at the current time (q_dot ignored by the first-order model); clears a failure.
   void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot);
 
+  // The right-hand side the integrator evaluates, y_dot = f(y), at the held tensions: y = [q; q_dot] (second
+  // order, 2 n_q) or y = q (first order, n_q; its drag Newton warm-started, as inside a run, from the q_dot
+  // of the previous evaluation). y_dot is resized to y. False where the integrator would retry with a smaller
+  // step (M not positive definite, a non-finite rate, no Newton convergence). For benchmarks and tests: it
+  // does not move the simulator's state or time. No allocation once y_dot is sized.
+  bool right_hand_side(const Eigen::VectorXd& y, Eigen::VectorXd& y_dot);
+
   double time() const;                        // [s]
   const Eigen::VectorXd& q() const;           // (n_q) generalized coordinates (strains)
   Eigen::VectorXd q_dot() const;              // (n_q) their rates [1/s]

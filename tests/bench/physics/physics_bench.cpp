@@ -9,7 +9,8 @@
 // Babbling counters, all per simulated second except the last three:
 //   steps, rhs, jac, lu    integrator steps, right-hand sides (those of difference-quotient Jacobians included),
 //                          Jacobians, factorizations of the Newton matrix
-//   rhs_us                 the cost of one right-hand side of this model [us], timed in the same process
+//   rhs_us                 the cost of one right-hand side of this model [us] (Simulator::right_hand_side),
+//                          timed in the same process
 //   work                   CPU time per simulated second / rhs_us: the total work in right-hand-side equivalents
 //   tip_err_um             max over the 300 samples of |tip - tip of the tight solution| [um]; the tight
 //                          solution: CVODE BDF, rel 1e-9, abs 1e-11 (rates 1e-11), the same inputs
@@ -18,12 +19,11 @@
 #include "rod/data.hpp"
 #include "rod/dynamics.hpp"
 #include "rod/tendon.hpp"
-#include "sim/first_order.hpp"
 #include "sim/simulator.hpp"
 
-#include <Eigen/Cholesky>
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -98,49 +98,29 @@ const std::vector<Eigen::Vector3d>& tight_solution(const std::string& name, sim:
 
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
-// One right-hand side as the Simulator evaluates it, at a babbling-like state [us] (median of 5 batches).
-double rhs_cost_us(const rod::RodModel& m, sim::Dynamics dyn) {
-  rod::RodData data(m);
-  const int n = m.n_q();
-  Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 0.3), q_dot = Eigen::VectorXd::Constant(n, 0.7);
-  Eigen::VectorXd T = Eigen::VectorXd::Constant(m.n_tendons(), 1.0), force(n), q_ddot(n), f(n);
-  Eigen::LLT<Eigen::MatrixXd> llt(n);
-  sim::FirstOrderSolver first(m);
-  Eigen::VectorXd warm = q_dot;
-  auto once = [&] {
-    if (dyn == sim::Dynamics::second_order) {
-      rod::dynamics(m, q, q_dot, data);
-      rod::tendon_forces(m, q, T, data.tau);
-      force = data.tau + data.F_gravity + data.F_drag + data.F_tip - data.coriolis;
-      force.noalias() -= m.D * q_dot;
-      force.noalias() -= m.K * q;
-      llt.compute(data.M);
-      q_ddot = llt.solve(force);
-      benchmark::DoNotOptimize(q_ddot.data());
-    } else {
-      rod::static_forces(m, q, data);
-      rod::tendon_forces(m, q, T, data.tau);
-      f = data.tau + data.F_gravity + data.F_tip;
-      f.noalias() -= m.K * q;
-      q_dot = warm;  // the warm start a right-hand side inside a step gets: the rate a little away
-      first.solve(data, f, q_dot);
-      benchmark::DoNotOptimize(q_dot.data());
-    }
-  };
-  if (dyn == sim::Dynamics::first_order) {  // a realistic warm start: the solution at a nearby state
-    rod::static_forces(m, q, data);
-    rod::tendon_forces(m, q, T, data.tau);
-    f = data.tau + data.F_gravity + data.F_tip;
-    f.noalias() -= m.K * q;
-    warm.setZero();
-    first.solve(data, f, warm);
-    q = q.array() + 1e-3;
-  }
+// One right-hand side of the Simulator (Simulator::right_hand_side, the function the integrator calls) at
+// babbling-like states [us] (median of 5 batches): every strain 0.3 from the reference (and strain rates 0.7
+// /s, second order), 1 N on every tendon. The evaluations alternate between this state and one 1e-3 away in
+// q, so that the first-order drag Newton starts, as inside a step, from the rate at a nearby state.
+double rhs_cost_us(const std::shared_ptr<const rod::RodModel>& m, sim::Dynamics dyn) {
+  sim::Simulator sim(m, {.dynamics = dyn});
+  sim.set_tensions(Eigen::VectorXd::Constant(m->n_tendons(), 1.0));
+  const int n = m->n_q();
+  const int n_state = dyn == sim::Dynamics::second_order ? 2 * n : n;
+  Eigen::VectorXd y_a = Eigen::VectorXd::Constant(n_state, 0.3);
+  if (dyn == sim::Dynamics::second_order) y_a.tail(n).setConstant(0.7);
+  Eigen::VectorXd y_b = y_a;
+  y_b.head(n).array() += 1e-3;
+  Eigen::VectorXd y_dot(n_state);
+  sim.right_hand_side(y_b, y_dot);
   std::vector<double> batch;
-  constexpr int kEvals = 2000;
+  constexpr int kEvals = 2000;  // even: as many of each state
   for (int b = 0; b < 5; ++b) {
     const double c0 = cpu_seconds();
-    for (int i = 0; i < kEvals; ++i) once();
+    for (int i = 0; i < kEvals; ++i) {
+      sim.right_hand_side(i % 2 == 0 ? y_a : y_b, y_dot);
+      benchmark::DoNotOptimize(y_dot.data());
+    }
     batch.push_back((cpu_seconds() - c0) / kEvals * 1e6);
   }
   std::sort(batch.begin(), batch.end());
@@ -184,7 +164,7 @@ void babbling(benchmark::State& state, const std::string& name, sim::Dynamics dy
   double err = 0.0;
   for (int k = 0; k < kSamples && k < static_cast<int>(tight.size()); ++k)
     err = std::max(err, (tip[static_cast<std::size_t>(k)] - tight[static_cast<std::size_t>(k)]).norm());
-  const double rhs_us = rhs_cost_us(*m, dyn);
+  const double rhs_us = rhs_cost_us(m, dyn);
   state.counters["rtf"] = simulated / cpu;
   state.counters["steps"] = static_cast<double>(s.steps - before.steps) / simulated;
   state.counters["rhs"] = static_cast<double>(s.rhs_evals - before.rhs_evals) / simulated;

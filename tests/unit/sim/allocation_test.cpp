@@ -36,6 +36,13 @@ TEST_P(AdvanceAllocation, NothingAfterTheWarmUp) {
   const long allocated = softloop::test::allocations() - before;
   EXPECT_GT(sim.stats().steps - steps_before, 50) << "the solver stepped";
   EXPECT_EQ(allocated, 0) << config << " " << to_string(dynamics) << " " << to_string(method);
+  // the right-hand side on its own (physics_bench times it)
+  const int n = sim.model().n_q();
+  Eigen::VectorXd y(dynamics == Dynamics::second_order ? 2 * n : n), y_dot(y.size());
+  y.setConstant(0.2);
+  const long before_rhs = softloop::test::allocations();
+  EXPECT_TRUE(sim.right_hand_side(y, y_dot));
+  EXPECT_EQ(softloop::test::allocations() - before_rhs, 0) << config << " " << to_string(dynamics);
 }
 
 INSTANTIATE_TEST_SUITE_P(

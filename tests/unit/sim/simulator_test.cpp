@@ -27,6 +27,35 @@ TEST(Simulator, StartsAtRestInTheUnloadedEquilibrium) {
   }
 }
 
+TEST(Simulator, RightHandSideIsTheModelsRate) {
+  for (Dynamics dyn : {Dynamics::second_order, Dynamics::first_order}) {
+    Simulator sim(one_section(), {.dynamics = dyn});
+    const int n = sim.model().n_q();
+    const int n_state = dyn == Dynamics::second_order ? 2 * n : n;
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(n_state), y_dot;
+    // at rest in the unloaded equilibrium: y_dot = 0 (statics converged to a residual < 1e-10)
+    y.head(n) = sim.equilibrium();
+    ASSERT_TRUE(sim.right_hand_side(y, y_dot));
+    ASSERT_EQ(y_dot.size(), n_state);
+    EXPECT_LT(y_dot.cwiseAbs().maxCoeff(), 1e-6) << to_string(dyn);
+    // pulled by T0: second order, q_dot' = q_dot and an acceleration; first order, the rate the simulator holds
+    Eigen::VectorXd T(3);
+    T << 1.0, 0.0, 0.0;
+    sim.set_tensions(T);
+    if (dyn == Dynamics::second_order) y.tail(n).setConstant(0.1);
+    ASSERT_TRUE(sim.right_hand_side(y, y_dot));
+    if (dyn == Dynamics::second_order) {
+      EXPECT_EQ(y_dot.head(n), y.tail(n));
+      EXPECT_GT(y_dot.tail(n).cwiseAbs().maxCoeff(), 1.0);
+    } else {
+      sim.set_state(y, Eigen::VectorXd::Zero(n));
+      EXPECT_LT((y_dot - sim.q_dot()).cwiseAbs().maxCoeff(), 1e-10 * sim.q_dot().cwiseAbs().maxCoeff());
+      EXPECT_GT(sim.q_dot().cwiseAbs().maxCoeff(), 1e-3);
+    }
+    EXPECT_THROW(sim.right_hand_side(Eigen::VectorXd::Zero(n_state + 1), y_dot), std::invalid_argument);
+  }
+}
+
 TEST(Simulator, SecondOrderStepSettlesOnTheStaticEquilibrium) {
   Simulator sim(one_section());
   Eigen::VectorXd T(3);
