@@ -37,8 +37,8 @@ inline double real_part(Dual a) { return a.v; }
 
 namespace detail {
 
-inline constexpr int kSeriesTerms = 12;
-// Below theta^2 = 0.25 the even power series (12 terms: remainder < 1e-20) replace the closed forms,
+inline constexpr int kSeriesTerms = 8;
+// Below theta^2 = 0.25 the even power series (8 terms: remainder < 1e-19 relative) replace the closed forms,
 // whose numerators cancel like theta^5 (relative rounding error ~ 1e-16 / theta^5 near 0).
 inline constexpr double kSeriesThreshold = 0.25;
 
@@ -79,28 +79,51 @@ S theta_squared(const Vector6<S>& Gamma) {
 
 }  // namespace detail
 
+// sin x and cos x together (one evaluation of each, also for dual numbers).
+template <class S>
+std::array<S, 2> sin_cos(const S& x) {
+  using std::cos, std::sin;
+  return {sin(x), cos(x)};
+}
+template <>
+inline std::array<Dual, 2> sin_cos(const Dual& x) {
+  const double s = std::sin(x.v), c = std::cos(x.v);
+  return {Dual(s, x.d * c), Dual(c, -x.d * s)};
+}
+
+// The coefficients of exp(Gamma^) = I + Gamma^ + a Gamma^2 + b Gamma^3 and of
+// T(Gamma) = I + c1 ad + c2 ad^2 + c3 ad^3 + c4 ad^4, from one sqrt, sin and cos of theta.
+template <class S>
+struct ExpTangentCoefficients {
+  std::array<S, 2> exp;      // a, b
+  std::array<S, 4> tangent;  // c1, c2, c3, c4
+};
+
+template <class S>
+ExpTangentCoefficients<S> exp_tangent_coefficients(const S& theta2) {
+  using std::sqrt;
+  if (real_part(theta2) < detail::kSeriesThreshold)
+    return {{detail::horner(detail::kSeries[0], theta2), detail::horner(detail::kSeries[1], theta2)},
+            {detail::horner(detail::kSeries[2], theta2), detail::horner(detail::kSeries[3], theta2),
+             detail::horner(detail::kSeries[4], theta2), detail::horner(detail::kSeries[5], theta2)}};
+  const S th = sqrt(theta2);
+  const auto [s, c] = sin_cos<S>(th);
+  const S th3 = theta2 * th, th4 = theta2 * theta2, th5 = th4 * th;
+  return {{(S(1) - c) / theta2, (th - s) / th3},
+          {(S(4) - S(4) * c - th * s) / (S(2) * theta2), (S(4) * th - S(5) * s + th * c) / (S(2) * th3),
+           (S(2) - S(2) * c - th * s) / (S(2) * th4), (S(2) * th - S(3) * s + th * c) / (S(2) * th5)}};
+}
+
 // Coefficients (a, b) of exp(Gamma^) = I + Gamma^ + a Gamma^2 + b Gamma^3.
 template <class S>
 std::array<S, 2> exp_coefficients(const S& theta2) {
-  using std::cos, std::sin, std::sqrt;
-  if (real_part(theta2) < detail::kSeriesThreshold)
-    return {detail::horner(detail::kSeries[0], theta2), detail::horner(detail::kSeries[1], theta2)};
-  const S th = sqrt(theta2);
-  return {(S(1) - cos(th)) / theta2, (th - sin(th)) / (theta2 * th)};
+  return exp_tangent_coefficients<S>(theta2).exp;
 }
 
 // Coefficients (c1, c2, c3, c4) of T(Gamma) = I + c1 ad + c2 ad^2 + c3 ad^3 + c4 ad^4.
 template <class S>
 std::array<S, 4> tangent_coefficients(const S& theta2) {
-  using std::cos, std::sin, std::sqrt;
-  if (real_part(theta2) < detail::kSeriesThreshold)
-    return {detail::horner(detail::kSeries[2], theta2), detail::horner(detail::kSeries[3], theta2),
-            detail::horner(detail::kSeries[4], theta2), detail::horner(detail::kSeries[5], theta2)};
-  const S th = sqrt(theta2);
-  const S c = cos(th), s = sin(th);
-  const S th3 = theta2 * th, th4 = theta2 * theta2, th5 = th4 * th;
-  return {(S(4) - S(4) * c - th * s) / (S(2) * theta2), (S(4) * th - S(5) * s + th * c) / (S(2) * th3),
-          (S(2) - S(2) * c - th * s) / (S(2) * th4), (S(2) * th - S(3) * s + th * c) / (S(2) * th5)};
+  return exp_tangent_coefficients<S>(theta2).tangent;
 }
 
 // exp(Gamma^) in SE(3).
@@ -132,19 +155,43 @@ struct ExpMap {
   std::array<S, 4> c;  // tangent coefficients c1..c4 of T(Gamma)
 };
 
+namespace detail {
+// R and u of exp(Gamma^) from its coefficients (a, b) = exp_coefficients(theta^2).
 template <class S>
-ExpMap<S> exp_map(const Vector6<S>& Gamma) {
-  const S theta2 = detail::theta_squared<S>(Gamma);
-  const auto [a, b] = exp_coefficients<S>(theta2);
+void exp_rotation_translation(const Vector6<S>& Gamma, const S& theta2, const S& a, const S& b, ExpMap<S>& m) {
   const Vector3<S> k = Gamma.template segment<3>(kAngular);
   const Vector3<S> p = Gamma.template segment<3>(kLinear);
   const Matrix3<S> K = skew<S>(k);
   const Matrix3<S> K2 = K * K;
-  ExpMap<S> m;
   m.R = Matrix3<S>::Identity() + (S(1) - b * theta2) * K + a * K2;
   const Vector3<S> kp = cross<S>(k, p);
   m.u = p + a * kp + b * cross<S>(k, kp);
-  m.c = tangent_coefficients<S>(theta2);
+}
+}  // namespace detail
+
+template <class S>
+ExpMap<S> exp_map(const Vector6<S>& Gamma) {
+  const S theta2 = detail::theta_squared<S>(Gamma);
+  const ExpTangentCoefficients<S> co = exp_tangent_coefficients<S>(theta2);
+  ExpMap<S> m;
+  detail::exp_rotation_translation<S>(Gamma, theta2, co.exp[0], co.exp[1], m);
+  m.c = co.tangent;
+  return m;
+}
+
+// exp_map(Gamma) and the rates of its tangent coefficients along Gamma_dot, dc_i/dt = c_i'(theta^2) 2 k . k_dot
+// (dual numbers: one sqrt, sin and cos for both).
+inline ExpMap<double> exp_map(const Vector6<double>& Gamma, const Vector6<double>& Gamma_dot,
+                              std::array<double, 4>& c_dot) {
+  const Vector3<double> k = Gamma.segment<3>(kAngular), k_dot = Gamma_dot.segment<3>(kAngular);
+  const double theta2 = detail::theta_squared<double>(Gamma);
+  const ExpTangentCoefficients<Dual> co = exp_tangent_coefficients<Dual>(Dual(theta2, 2.0 * k.dot(k_dot)));
+  ExpMap<double> m;
+  detail::exp_rotation_translation<double>(Gamma, theta2, co.exp[0].v, co.exp[1].v, m);
+  for (std::size_t i = 0; i < 4; ++i) {
+    m.c[i] = co.tangent[i].v;
+    c_dot[i] = co.tangent[i].d;
+  }
   return m;
 }
 
@@ -197,6 +244,16 @@ Vector6<S> Ad_inv_apply(const Matrix3<S>& R, const Vector3<S>& u, const V& v) {
   return r;
 }
 
+// coAd_g W = Ad_g^-T W = [R W_a + u x (R W_l); R W_l] for g = [R u; 0 1] (the matrix: lie::coAd).
+template <class S, class V>
+Vector6<S> coAd_apply(const Matrix3<S>& R, const Vector3<S>& u, const V& W) {
+  const Vector3<S> RWl = R * W.template segment<3>(kLinear);
+  Vector6<S> r;
+  r.template segment<3>(kAngular) = R * W.template segment<3>(kAngular) + cross<S>(u, RWl);
+  r.template segment<3>(kLinear) = RWl;
+  return r;
+}
+
 // T(Gamma) as a matrix from 3x3 blocks, with K = k~, P = p~ and K^3 = -theta^2 K:
 //   ad^n = [K^n 0; sum_{i<n} K^i P K^(n-1-i)  K^n],
 //   T = [Ta 0; Tpa Ta],  Ta = I + (c1 - theta^2 c3) K + (c2 - theta^2 c4) K^2,
@@ -219,23 +276,17 @@ Matrix6<S> T_matrix(const std::array<S, 4>& c, const Vector6<S>& Gamma) {
   return T;
 }
 
-// Time derivative of the tangent coefficients along Gamma_dot: dc_i/dt = c_i'(theta^2) 2 k . k_dot.
-inline std::array<double, 4> tangent_coefficient_rates(const Vector6<double>& Gamma, const Vector6<double>& Gamma_dot) {
-  const Vector3<double> k = Gamma.segment<3>(kAngular), k_dot = Gamma_dot.segment<3>(kAngular);
-  const auto c = tangent_coefficients<Dual>(Dual(k.squaredNorm(), 2.0 * k.dot(k_dot)));
-  return {c[0].d, c[1].d, c[2].d, c[3].d};
-}
-
 // T_dot Gamma_dot for Gamma(t) with Gamma_ddot = 0: with w_i = ad^i Gamma_dot,
 //   d/dt w_i = ad_{Gamma_dot} w_{i-1} + ad_Gamma d/dt w_{i-1},  d/dt w_0 = 0,
 //   T_dot Gamma_dot = sum_i (c_i_dot w_i + c_i d/dt w_i).
 inline Vector6<double> T_dot_apply(const std::array<double, 4>& c, const std::array<double, 4>& c_dot,
                                    const Vector6<double>& Gamma, const Vector6<double>& Gamma_dot) {
-  Vector6<double> w = Gamma_dot, w_dot = Vector6<double>::Zero(), r = Vector6<double>::Zero();
-  for (std::size_t i = 0; i < 4; ++i) {
-    const Vector6<double> w_next = ad_apply<double>(Gamma, w);
+  // i = 1: w_1 = ad_Gamma Gamma_dot, d/dt w_1 = ad_{Gamma_dot} Gamma_dot = 0
+  Vector6<double> w = ad_apply<double>(Gamma, Gamma_dot), w_dot = Vector6<double>::Zero();
+  Vector6<double> r = c_dot[0] * w;
+  for (std::size_t i = 1; i < 4; ++i) {
     w_dot = ad_apply<double>(Gamma_dot, w) + ad_apply<double>(Gamma, w_dot);
-    w = w_next;
+    w = ad_apply<double>(Gamma, w);
     r += c_dot[i] * w + c[i] * w_dot;
   }
   return r;

@@ -16,7 +16,8 @@ using Matrix6Xc = Eigen::Matrix<std::complex<double>, 6, Eigen::Dynamic>;
 // The state of one cross-section (a quadrature point or a piece's tip).
 struct FrameState {
   lie::Pose g = lie::Pose::Identity();  // pose in the WORLD frame
-  Matrix6X J;                           // (6 x n_q) body Jacobian: eta = J q_dot   [eq. 9]
+  lie::Pose h = lie::Pose::Identity();  // pose in its piece's base frame, exp(s xi^) at arc length s on the piece
+  Matrix6X J;                           // (6 x n_q) body Jacobian: eta = J q_dot   [eq. 9] (see forward_kinematics)
   Vector6 eta = Vector6::Zero();        // body velocity twist [rad/s, m/s]
   Vector6 J_dot_q_dot = Vector6::Zero(); // J_dot q_dot, the velocity-product acceleration [rad/s^2, m/s^2]
   Matrix6X J_dot;                       // (6 x n_q) time derivative of J [eq. 10]; only if asked for

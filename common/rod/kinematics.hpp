@@ -4,6 +4,7 @@
 // On piece j with constant strain xi_j = B_j q_j + xi*, at arc length s from the piece's base:
 //   g(s)   = g_b exp(s xi_j^)
 //   J(s)   = Ad^-1_{exp(s xi_j)} (J_b + T_g(xi_j, s) B_j)                      (eta = J q_dot)
+//          = [Ad^-1_{exp(s xi_j)} J_b | s T(-s xi_j) B_j]
 //   eta(s) = Ad^-1_{exp(s xi_j)} (eta_b + T_g(xi_j, s) B_j q_dot_j)
 // where g_b, J_b, eta_b belong to the piece's base (the previous piece's tip; the fixed base for j = 0).
 // J_dot q_dot (the right-hand side's velocity-product term) is the analytic time derivative of eta(s)
@@ -19,10 +20,13 @@
 
 namespace softloop::rod {
 
-// Fills data.points and data.ends: g (world), J, eta and J_dot q_dot; J_dot too if with_J_dot.
-// q, q_dot: (n_q). No allocation.
+// Fills data.points and data.ends: g (world), h (in the piece's base frame), J, eta and J_dot q_dot; J_dot too
+// if with_J_dot. Without point_base_columns (and without with_J_dot) the Jacobians of the quadrature points get
+// only their piece's own columns [q_offset, q_offset + n_q); the others, Ad^-1_h J_b with J_b the Jacobian of
+// the piece's base (the previous piece's end, always complete), are left as they were: what the dynamics
+// needs (rod/dynamics.hpp), at less cost. q, q_dot: (n_q). No allocation.
 void forward_kinematics(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot,
-                        RodData& data, bool with_J_dot = false);
+                        RodData& data, bool with_J_dot = false, bool point_base_columns = true);
 
 // Pose g(X) in the WORLD frame of the cross-section at arc length X in [0, L] from the base.
 lie::Pose pose_at(const RodModel& model, const Eigen::VectorXd& q, double X);
