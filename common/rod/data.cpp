@@ -21,7 +21,6 @@ RodData::RodData(const RodModel& model) {
   tau = Eigen::VectorXd::Zero(n);
   zeros = Eigen::VectorXd::Zero(n);
   scratch = Matrix6X::Zero(6, n);
-  scratch3 = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n);
   Jc_base = Matrix6Xc::Zero(6, n);
   Jc = Matrix6Xc::Zero(6, n);
 }
@@ -35,7 +34,7 @@ bool RodModel::check(const RodData& data) const {
          sized(data.points) && sized(data.ends) && data.M.rows() == n && data.M.cols() == n && data.C.rows() == n &&
          data.C.cols() == n && data.coriolis.size() == n && data.F_gravity.size() == n && data.F_drag.size() == n &&
          data.F_tip.size() == n && data.tau.size() == n && data.zeros.size() == n && data.scratch.cols() == n &&
-         data.scratch3.cols() == n && data.Jc_base.cols() == n && data.Jc.cols() == n;
+         data.Jc_base.cols() == n && data.Jc.cols() == n;
 }
 
 void require_sized(const RodModel& model, const RodData& data) {

@@ -41,7 +41,6 @@ struct RodData {
   // scratch
   Eigen::VectorXd zeros;      // (n_q) zeros, for velocity-free evaluations
   Matrix6X scratch;
-  Eigen::Matrix<double, 3, Eigen::Dynamic> scratch3;  // (3 x n_q)
   Matrix6Xc Jc_base, Jc;
 };
 

@@ -16,6 +16,9 @@
 
 namespace softloop::rod {
 
+// The quadrature points' Jacobians are used through J = [Ad^-1_h J_b | E] (rod/kinematics.hpp): dynamics
+// and static_forces run forward_kinematics without the points' base columns, which drag_force does not read.
+
 // Runs forward_kinematics and fills data.M, data.coriolis (C q_dot), data.F_gravity, data.F_drag, data.F_tip;
 // data.C as well if with_C_matrix. No allocation.
 void dynamics(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot, RodData& data,
@@ -25,8 +28,9 @@ void dynamics(const RodModel& model, const Eigen::VectorXd& q, const Eigen::Vect
 void static_forces(const RodModel& model, const Eigen::VectorXd& q, RodData& data);
 
 // Quadratic drag F_drag(q, q_dot) (n_q) with the Jacobians already in data (forward_kinematics at q),
-// for the velocity q_dot, and optionally its Jacobian dF_drag/dq_dot (n_q x n_q). No allocation.
+// for the velocity q_dot, and optionally its Jacobian dF_drag/dq_dot (n_q x n_q) and its potential
+// P = int sum_i drag_i |v_i|^3 / 3 dX [W] (F_drag = -dP/dq_dot). No allocation.
 void drag_force(const RodModel& model, RodData& data, const Eigen::VectorXd& q_dot, Eigen::VectorXd& F_drag,
-                Eigen::MatrixXd* dF_dq_dot);
+                Eigen::MatrixXd* dF_dq_dot, double* potential = nullptr);
 
 }  // namespace softloop::rod

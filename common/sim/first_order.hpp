@@ -24,12 +24,13 @@ class FirstOrderSolver {
   bool solve(rod::RodData& data, const Eigen::VectorXd& f, Eigen::VectorXd& q_dot);
 
  private:
-  double objective(const rod::RodData& data, const Eigen::VectorXd& f, const Eigen::VectorXd& q_dot);
+  // G (n_q) = D q_dot - F_drag - f at q_dot; returns Phi - f^T q_dot there.
+  double evaluate(rod::RodData& data, const Eigen::VectorXd& f, const Eigen::VectorXd& q_dot, Eigen::VectorXd& G);
   const rod::RodModel& model_;
   Eigen::LLT<Eigen::MatrixXd> D_llt_;
   Eigen::LLT<Eigen::MatrixXd> H_llt_;
   Eigen::MatrixXd H_;
-  Eigen::VectorXd F_drag_, G_, step_, trial_, work_;
+  Eigen::VectorXd F_drag_, G_, G_trial_, step_, trial_, work_;
 };
 
 }  // namespace softloop::sim
