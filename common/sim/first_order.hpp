@@ -5,7 +5,10 @@
 //   Phi(q_dot) = 1/2 q_dot^T D q_dot + int sum_i drag_i |v_i|^3 / 3 dX,   v = J_v(q) q_dot,
 // which is strictly convex (D is positive definite). So q_dot is the unique minimizer of Phi - f^T q_dot,
 // found by Newton's method (Hessian D + int J_v^T diag(2 drag |v|) J_v) with backtracking on Phi,
-// warm-started from the previous solution: globally convergent, quadratic near the solution.
+// warm-started from the previous solution: globally convergent, quadratic near the solution. The factored
+// Hessian is kept across iterations and calls (chord steps, each a descent direction: H is positive
+// definite) while every step shrinks the residual at least 30x, and evaluated anew otherwise: a solve near
+// the previous one then costs drag evaluations (F_drag and Phi) and triangular solves, not Hessians.
 
 #include "rod/data.hpp"
 #include "rod/model.hpp"
@@ -23,6 +26,9 @@ class FirstOrderSolver {
   // start on entry and the solution on return. Returns false if it did not converge. No allocation.
   bool solve(rod::RodData& data, const Eigen::VectorXd& f, Eigen::VectorXd& q_dot);
 
+  // Forgets the kept Hessian (a new state: the next solve evaluates it first).
+  void restart();
+
  private:
   // G (n_q) = D q_dot - F_drag - f at q_dot; returns Phi - f^T q_dot there.
   double evaluate(rod::RodData& data, const Eigen::VectorXd& f, const Eigen::VectorXd& q_dot, Eigen::VectorXd& G);
@@ -31,6 +37,8 @@ class FirstOrderSolver {
   Eigen::LLT<Eigen::MatrixXd> H_llt_;
   Eigen::MatrixXd H_;
   Eigen::VectorXd F_drag_, G_, G_trial_, step_, trial_, work_;
+  bool hessian_ready_ = false;  // H_llt_ holds a factored Hessian (of this or an earlier q, q_dot)
+  bool fresh_ = false;          // ... evaluated at the current iterate
 };
 
 }  // namespace softloop::sim

@@ -480,6 +480,7 @@ void Simulator::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot
   impl_->q_dot = q_dot;
   if (impl_->options.dynamics == Dynamics::first_order) {
     impl_->qdw.setZero();
+    impl_->first_order.restart();
     impl_->update_first_order_rate();
   }
   impl_->failed = false;
