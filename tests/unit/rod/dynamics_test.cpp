@@ -1,8 +1,10 @@
 // Structure of the equations of motion: M symmetric positive definite; M_dot - 2C skew-symmetric with a
 // finite-difference M_dot; C q_dot equal to the vector the right-hand side uses; tendon and gravity forces
-// against finite differences of the cable length and the potential.
+// against finite differences of the cable length and the potential; the per-piece sums of M and the forces
+// against the point-by-point sums.
 #include "rod/dynamics.hpp"
 
+#include "lie/exp.hpp"
 #include "rod/energy.hpp"
 #include "rod/kinematics.hpp"
 #include "rod/tendon.hpp"
@@ -74,6 +76,42 @@ TEST_P(Structure, GravityIsMinusTheGradientOfItsPotential) {
   }
 }
 
+// dynamics() folds the points' base columns into one product per piece (J = [Ad^-1_h J_b | E]); the sums
+// point by point with the full Jacobians are the reference.
+TEST_P(Structure, PieceSumsEqualThePointByPointSums) {
+  const auto m = load_model(test::config_path(GetParam()));
+  RodData data(*m), full(*m);
+  std::mt19937 rng(27);
+  const int n = m->n_q();
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd q = random_vector(n, rng, 2.0), q_dot = random_vector(n, rng, 5.0);
+    dynamics(*m, q, q_dot, data);
+    forward_kinematics(*m, q, q_dot, full);
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
+    Eigen::VectorXd coriolis = Eigen::VectorXd::Zero(n), F_gravity = coriolis, F_drag = coriolis;
+    std::size_t k = 0;
+    for (const Piece& piece : m->pieces) {
+      for (const QuadraturePoint& qp : piece.points) {
+        const FrameState& f = full.points[k++];
+        M += qp.weight * f.J.transpose() * qp.inertia.asDiagonal() * f.J;  // (14a)
+        const Vector6 mu = qp.inertia.cwiseProduct(f.eta);
+        coriolis += qp.weight * f.J.transpose() *
+                    (qp.inertia.cwiseProduct(f.J_dot_q_dot) + lie::coad_apply<double>(f.eta, mu));  // (14b)
+        Vector6 W = Vector6::Zero();
+        W.segment<3>(lie::kLinear) = qp.buoyant_mass * (f.g.topLeftCorner<3, 3>().transpose() * m->gravity);
+        F_gravity += qp.weight * f.J.transpose() * W;  // (14f)
+        const Eigen::Vector3d v = f.eta.segment<3>(lie::kLinear);
+        W.segment<3>(lie::kLinear) = -(qp.drag.array() * v.array().abs() * v.array()).matrix();
+        F_drag += qp.weight * f.J.transpose() * W;  // (14f)
+      }
+    }
+    EXPECT_LT((data.M - M).cwiseAbs().maxCoeff(), 1e-13 * M.cwiseAbs().maxCoeff());
+    EXPECT_LT((data.coriolis - coriolis).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + coriolis.cwiseAbs().maxCoeff()));
+    EXPECT_LT((data.F_gravity - F_gravity).cwiseAbs().maxCoeff(), 1e-13 * F_gravity.cwiseAbs().maxCoeff());
+    EXPECT_LT((data.F_drag - F_drag).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + F_drag.cwiseAbs().maxCoeff()));
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(ReferenceArms, Structure,
                          ::testing::Values("octopus-1section.pbtxt", "octopus-4section-tapered.pbtxt",
                                            "octopus-4section-cylindrical.pbtxt"));
@@ -127,15 +165,18 @@ TEST(Drag, OpposesMotionAndMatchesItsJacobian) {
   EXPECT_LT(q_dot.dot(data.F_drag), 0.0);
   Eigen::VectorXd F(m->n_q()), Fp(m->n_q()), Fm(m->n_q());
   Eigen::MatrixXd dF(m->n_q(), m->n_q());
-  drag_force(*m, data, q_dot, F, &dF);
+  double P = 0.0, Pp = 0.0, Pm = 0.0;
+  drag_force(*m, data, q_dot, F, &dF, &P);
   EXPECT_LT((F - data.F_drag).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_GT(P, 0.0);
   for (int i = 0; i < m->n_q(); ++i) {
     Eigen::VectorXd vp = q_dot, vm = q_dot;
     vp(i) += 1e-6;
     vm(i) -= 1e-6;
-    drag_force(*m, data, vp, Fp, nullptr);
-    drag_force(*m, data, vm, Fm, nullptr);
+    drag_force(*m, data, vp, Fp, nullptr, &Pp);
+    drag_force(*m, data, vm, Fm, nullptr, &Pm);
     EXPECT_LT(((Fp - Fm) / 2e-6 - dF.col(i)).cwiseAbs().maxCoeff(), 1e-6 * (1 + dF.cwiseAbs().maxCoeff()));
+    EXPECT_NEAR(-(Pp - Pm) / 2e-6, F(i), 1e-6 * (1 + F.cwiseAbs().maxCoeff()));  // F_drag = -dP/dq_dot
   }
 }
 
