@@ -1,7 +1,8 @@
 // traffic_bench: the DDS traffic of R robots at 100 Hz without their physics. Two processes (this one forks):
-//  - the publisher: one participant (softloop::dds transport) that publishes, at every tick of a 1/rate wall-clock
-//    grid, one PoseMeasurement and one TendonCommand per robot (robot_id "robotK"), with the deadline the services
-//    offer in real time (kDeadlineSlack periods = 20 ms at 100 Hz, cosim/pacer.hpp);
+//  - the publisher: per robot one participant (softloop::dds transport; a service's writer holds one robot's
+//    instance, and Fast DDS's default resource limits allow a writer 10 instances) that publishes, at every tick
+//    of a 1/rate wall-clock grid, one PoseMeasurement and one TendonCommand (robot_id "robotK"), with the
+//    deadline the services offer in real time (kDeadlineSlack periods = 20 ms at 100 Hz, cosim/pacer.hpp);
 //  - the subscriber: per robot one participant with DomainOptions::robot_filter = "robotK" (the content-filtered
 //    readers of the services), reading both streams and requesting the same deadline.
 // After --warmup seconds (discovery and matching), the measured window is --duration seconds: n = duration x rate
@@ -10,7 +11,9 @@
 // offered and requested deadline misses within the window, the ticks begun more than one period late,
 // the one-way latency (steady clock, the same on both processes of one host: received - stamped at publish;
 // PoseMeasurement.sample_time_ns and TendonCommand.sim_time_ns carry the stamp), and each process's CPU time
-// within the window (getrusage). Last stdout line: JSON. --check: exit 1 unless every sample of the window
+// within the window (getrusage). 2R participants on one domain: participant ids above ~120 take ports of the next
+// domain (7400 + 250 d + 10 + 2 id), so reserve two adjacent domains and give the first for R > 55.
+// Last stdout line: JSON. --check: exit 1 unless every sample of the window
 // arrived and none crossed over (the smoke test; deadlines are counted, not checked, on a shared machine).
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -221,22 +224,34 @@ int main(int argc, char** argv) {
   const auto n = static_cast<std::uint64_t>(std::llround(o.duration_s * o.rate_hz));
   const auto tail = static_cast<std::uint64_t>(std::llround(o.tail_s * o.rate_hz));
   const auto period = std::chrono::nanoseconds(cosim::from_seconds(1.0 / o.rate_hz, "--rate"));
-  std::unique_ptr<cosim::Transport> t;
+  std::vector<std::unique_ptr<cosim::Transport>> pubs;  // one participant per robot, as each service has its own
+  auto offered = [&] {
+    std::uint64_t m = 0;
+    for (const auto& t : pubs) m += t->deadline_misses();
+    return m;
+  };
   std::uint64_t late_ticks = 0, late_window = 0, offered0 = 0, offered1 = 0;
   double cpu0 = 0, cpu1 = 0, wall_s = 0;
   std::string sub_line;
   int rc = 0;
   try {
-    dds::DomainOptions d;
-    d.domain_id = o.domain;
-    d.participant_name = "traffic-bench-publisher";
-    t = dds::make_transport(d);
-    t->advertise(cosim::Topic::pose_measurement);
-    t->advertise(cosim::Topic::tendon_command);
+    const auto created0 = Steady::now();
     const auto deadline = cosim::deadline_period(period.count(), 1.0);
-    t->set_deadline(cosim::Topic::pose_measurement, deadline);
-    t->set_deadline(cosim::Topic::tendon_command, deadline);
+    for (int r = 0; r < o.robots; ++r) {
+      dds::DomainOptions d;
+      d.domain_id = o.domain;
+      d.participant_name = "traffic-bench-publisher-" + robot_name(r);
+      auto t = dds::make_transport(d);
+      t->advertise(cosim::Topic::pose_measurement);
+      t->advertise(cosim::Topic::tendon_command);
+      t->set_deadline(cosim::Topic::pose_measurement, deadline);
+      t->set_deadline(cosim::Topic::tendon_command, deadline);
+      pubs.push_back(std::move(t));
+    }
     if (read_byte(to_pub[0]) != 'R') throw std::runtime_error("the subscriber process failed before it was ready");
+    // progress on stderr: at R = 100 on a loaded machine creating the participants alone takes minutes
+    std::fprintf(stderr, "traffic_bench: %d participants created in %.1f s\n", 2 * o.robots,
+                 std::chrono::duration<double>(Steady::now() - created0).count());
     // tick k at t0 + k period: every robot's pose and command, stamped with the steady clock
     const auto t0 = Steady::now();
     const auto w0 = t0 + warm * period;
@@ -245,17 +260,20 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_until(due);
       if (Steady::now() - due > period) ++late_ticks;
       if (k == warm) {
-        offered0 = t->deadline_misses();
+        offered0 = offered();
         cpu0 = cpu_seconds();
         late_ticks = 0;
         send_byte(to_sub[1], 'S');
+        std::fprintf(stderr, "traffic_bench: window of %g s starts (warm-up ended %.1f s late)\n", o.duration_s,
+                     std::chrono::duration<double>(Steady::now() - w0).count());
       }
       if (k == warm + n) {
-        offered1 = t->deadline_misses();
+        offered1 = offered();
         cpu1 = cpu_seconds();
         late_window = late_ticks;
         wall_s = std::chrono::duration<double>(Steady::now() - w0).count();
         send_byte(to_sub[1], 'E');
+        std::fprintf(stderr, "traffic_bench: window ended after %.1f s\n", wall_s);
       }
       for (int r = 0; r < o.robots; ++r) {
         cosim::PoseMeasurement p;
@@ -264,6 +282,7 @@ int main(int argc, char** argv) {
         p.position = {0.1, 0.0, -0.2};
         p.sample_time_ns = now_ns();
         p.delivery_time_ns = p.sample_time_ns;
+        const auto& t = pubs[static_cast<std::size_t>(r)];
         t->publish(p);
         cosim::TendonCommand c;
         c.robot_id = p.robot_id;
@@ -280,7 +299,7 @@ int main(int argc, char** argv) {
     rc = 2;
   }
   close(to_sub[1]);
-  if (t) t->close();
+  for (auto& t : pubs) t->close();
   int status = 0;
   waitpid(child, &status, 0);
   if (rc == 0 && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
