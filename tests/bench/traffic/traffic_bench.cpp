@@ -293,6 +293,10 @@ int main(int argc, char** argv) {
         t->publish(c);
       }
     }
+    // closed at once after the last sample: deleting a DataWriter whose deadline has been firing for seconds
+    // (while the subscriber finishes) hangs in Fast DDS 2.9 (ResourceEvent::unregister_timer); closing here
+    // does not always avoid it (seen at R = 10 after a 60 s window; never in the 2 s smoke runs)
+    for (auto& t : pubs) t->close();
     sub_line = read_all(to_pub[0]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "traffic_bench: %s\n", e.what());
