@@ -10,29 +10,25 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 
+#include "../serialized.hpp"
+
 namespace softloop::dds {
 namespace {
 
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-template <class PubSub, class Msg>
-std::vector<std::uint8_t> serialize(Msg& m) {
-  PubSub ps;
-  eprosima::fastrtps::rtps::SerializedPayload_t p(ps.getSerializedSizeProvider(&m)());
-  EXPECT_TRUE(ps.serialize(&m, &p));
-  return std::vector<std::uint8_t>(p.data, p.data + p.length);
-}
+using softloop::test_support::serialized;
 
 TEST(RobotIdFilter, ReadsTheRobotIdOfEverySoftloopType) {
   msg::TendonCommand c;
   c.robot_id("arm7");
   c.tension({1.0, 2.0, 3.0});
-  auto bytes = serialize<msg::TendonCommandPubSubType>(c);
+  auto bytes = serialized<msg::TendonCommandPubSubType>(c);
   EXPECT_EQ(robot_id_of(bytes.data(), bytes.size()), "arm7");
   msg::RobotState s;
   s.robot_id("a-robot-id-of-thirty-one-chars!");
-  bytes = serialize<msg::RobotStatePubSubType>(s);
+  bytes = serialized<msg::RobotStatePubSubType>(s);
   EXPECT_EQ(robot_id_of(bytes.data(), bytes.size()), "a-robot-id-of-thirty-one-chars!");
   // big endian (CDR_BE): the length 5 in network order
   const std::vector<std::uint8_t> be{0, 0, 0, 0, 0, 0, 0, 5, 'a', 'r', 'm', '0', 0};
@@ -78,7 +74,7 @@ TEST(RobotIdFilter, PassesOnlyItsRobotsSamples) {
   const fdds::IContentFilter::GUID_t reader{};
   for (const char* id : {"arm0", "arm00", "arm", "arm1", ""}) {
     c.robot_id(id);
-    auto bytes = serialize<msg::TendonCommandPubSubType>(c);
+    auto bytes = serialized<msg::TendonCommandPubSubType>(c);
     eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<std::uint32_t>(bytes.size()));
     std::copy(bytes.begin(), bytes.end(), p.data);
     p.length = static_cast<std::uint32_t>(bytes.size());

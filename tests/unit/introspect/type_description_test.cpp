@@ -11,6 +11,8 @@
 #include <fastrtps/types/TypeObjectFactory.h>
 #include <gtest/gtest.h>
 
+#include "../serialized.hpp"
+
 #include "introspect/raw_type.hpp"
 #include "introspect/sample_decoder.hpp"
 
@@ -32,13 +34,7 @@ TypeDescription discovered(const std::string& name) {
   return describe(f->build_dynamic_type(name, id, obj));
 }
 
-template <class PubSub, class Msg>
-std::vector<std::uint8_t> serialize(Msg& m) {
-  PubSub ps;
-  eprosima::fastrtps::rtps::SerializedPayload_t p(ps.getSerializedSizeProvider(&m)());
-  EXPECT_TRUE(ps.serialize(&m, &p));
-  return std::vector<std::uint8_t>(p.data, p.data + p.length);
-}
+using softloop::test_support::serialized;
 
 std::string field(const DecodedSample& s, const std::string& name) {
   for (const auto& f : s.fields) {
@@ -76,7 +72,7 @@ TEST(TypeDescription, RebuiltFromJsonDecodesTheGeneratedBytesExactly) {
   s.solver_status(msg::SOLVER_NON_FINITE);
   s.solver_message("NaN, at step 3");
   SampleDecoder decoder(d);
-  const auto out = decoder.decode(serialize<msg::RobotStatePubSubType>(s));
+  const auto out = decoder.decode(serialized<msg::RobotStatePubSubType>(s));
   EXPECT_EQ(field(out, "robot_id"), "arm7");
   EXPECT_EQ(field(out, "seq"), "42");
   EXPECT_EQ(field(out, "sim_time_ns"), "-1234567890123");
@@ -97,7 +93,7 @@ TEST(TypeDescription, RebuiltFromJsonDecodesTheGeneratedBytesExactly) {
 
   std::string robot;
   std::optional<std::int64_t> sim;
-  EXPECT_TRUE(decoder.index(serialize<msg::RobotStatePubSubType>(s), robot, sim));
+  EXPECT_TRUE(decoder.index(serialized<msg::RobotStatePubSubType>(s), robot, sim));
   EXPECT_EQ(robot, "arm7");
   EXPECT_EQ(sim, -1234567890123LL);
 }
@@ -107,14 +103,14 @@ TEST(TypeDescription, ASampleAfterALongerOneKeepsNothingOfIt) {
   msg::TendonCommand c;
   c.tension({1.0, 2.0, 3.0, 4.0});
   c.source("controller");
-  EXPECT_EQ(field(decoder.decode(serialize<msg::TendonCommandPubSubType>(c)), "tension"), "1 2 3 4");
+  EXPECT_EQ(field(decoder.decode(serialized<msg::TendonCommandPubSubType>(c)), "tension"), "1 2 3 4");
   c.tension({5.0});
   c.source("cmd");
-  const auto out = decoder.decode(serialize<msg::TendonCommandPubSubType>(c));
+  const auto out = decoder.decode(serialized<msg::TendonCommandPubSubType>(c));
   EXPECT_EQ(field(out, "tension"), "5");
   EXPECT_EQ(field(out, "source"), "cmd");
   c.tension({});
-  EXPECT_EQ(field(decoder.decode(serialize<msg::TendonCommandPubSubType>(c)), "tension"), "");
+  EXPECT_EQ(field(decoder.decode(serialized<msg::TendonCommandPubSubType>(c)), "tension"), "");
 }
 
 TEST(TypeDescription, IndexFieldsReadFromTheBytesAsTheFullDecodeReadsThem) {
@@ -127,20 +123,20 @@ TEST(TypeDescription, IndexFieldsReadFromTheBytesAsTheFullDecodeReadsThem) {
   c.tension({1.0});
   std::string robot;
   std::optional<std::int64_t> sim;
-  ASSERT_TRUE(decoder.index(serialize<msg::TendonCommandPubSubType>(c), robot, sim));
+  ASSERT_TRUE(decoder.index(serialized<msg::TendonCommandPubSubType>(c), robot, sim));
   EXPECT_EQ(robot, "arm12");
   EXPECT_EQ(sim, 1234567890123456789LL);
   SampleDecoder poses(discovered("softloop::msg::PoseMeasurement"));
   msg::PoseMeasurement p;
   p.robot_id("r");
   p.sample_time_ns(-5);
-  ASSERT_TRUE(poses.index(serialize<msg::PoseMeasurementPubSubType>(p), robot, sim));
+  ASSERT_TRUE(poses.index(serialized<msg::PoseMeasurementPubSubType>(p), robot, sim));
   EXPECT_EQ(robot, "r");
   EXPECT_EQ(sim, -5);
   EXPECT_FALSE(poses.index({0, 1, 0, 0, 9}, robot, sim));  // truncated: neither way reads it
   // A string whose last byte is not NUL keeps every byte, as Fast CDR reads it (found with the fuzz target: the
   // index dropped the last character, "arm0X" was recorded as robot "arm0").
-  auto bytes = serialize<msg::PoseMeasurementPubSubType>(p);
+  auto bytes = serialized<msg::PoseMeasurementPubSubType>(p);
   ASSERT_EQ(bytes[4], 2u);  // robot_id "r": length 2, 'r', NUL
   bytes[9] = 'X';
   ASSERT_TRUE(poses.index(bytes, robot, sim));
@@ -168,14 +164,14 @@ TEST(TypeDescription, NestedStructsAndSequencesOfStructs) {
   e.counts({1, 2, 3, 4, 5});
   c.roster({e});
   SampleDecoder decoder(d);
-  const auto out = decoder.decode(serialize<msg::ClockPubSubType>(c));
+  const auto out = decoder.decode(serialized<msg::ClockPubSubType>(c));
   EXPECT_EQ(field(out, "roster"), "[{\"name\":\"sensing\",\"stage\":1,\"inputs\":1,\"outputs\":2,\"counts\":[1,2,3,4,5]}]");
 }
 
 TEST(TypeDescription, TruncatedBytesAreRefusedNotCrashed) {
   SampleDecoder decoder(discovered("softloop::msg::PoseMeasurement"));
   msg::PoseMeasurement p;
-  auto bytes = serialize<msg::PoseMeasurementPubSubType>(p);
+  auto bytes = serialized<msg::PoseMeasurementPubSubType>(p);
   bytes.resize(10);
   EXPECT_THROW(decoder.decode(bytes), std::invalid_argument);
   EXPECT_THROW(from_json("{\"kind\": 3", "file.db"), std::invalid_argument);
@@ -236,7 +232,7 @@ TEST(RawType, KeyHashOfARebuiltTypeEqualsTheGeneratedOne) {
   msg::PoseMeasurement p;
   p.robot_id("arm3");
   p.seq(9);
-  RawSample s{serialize<msg::PoseMeasurementPubSubType>(p)};
+  RawSample s{serialized<msg::PoseMeasurementPubSubType>(p)};
   eprosima::fastrtps::rtps::InstanceHandle_t mine, generated;
   ASSERT_TRUE(raw.getKey(&s, &mine));
   msg::PoseMeasurementPubSubType ps;

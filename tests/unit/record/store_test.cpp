@@ -9,6 +9,8 @@
 #include <dds/softloopPubSubTypes.h>
 #include <fastrtps/types/TypeObjectFactory.h>
 #include <gtest/gtest.h>
+
+#include "../serialized.hpp"
 #include <unistd.h>
 
 #include "app/csv.hpp"
@@ -47,10 +49,7 @@ std::vector<std::uint8_t> pose_bytes(std::uint64_t i) {
   p.sample_time_ns(static_cast<std::int64_t>(i) * 10'000'000);
   p.delivery_time_ns(static_cast<std::int64_t>(i) * 10'000'000 + 5'000'000);
   p.position({static_cast<double>(i) / 3.0, -0.1 * static_cast<double>(i), 1e-17});
-  msg::PoseMeasurementPubSubType ps;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(ps.getSerializedSizeProvider(&p)());
-  ps.serialize(&p, &payload);
-  return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
+  return test_support::serialized<msg::PoseMeasurementPubSubType>(p);
 }
 
 TEST(Store, RecordsAndReadsBackEveryColumnAndExportsExactValues) {
