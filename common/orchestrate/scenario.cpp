@@ -6,6 +6,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <system_error>
 
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
@@ -156,9 +157,20 @@ void resolve_paths(Processes* p, const std::string& base_dir) {
   }
 }
 
+// "" when `path` names an existing file (or folder); else why not: "no such file" / "no such folder", or the
+// system's reason when it cannot even look the path up (a name too long, a loop of links), which fs::exists
+// would throw.
+std::string missing(const std::string& path, bool folder = false) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) return "cannot be looked up: " + ec.message();
+  if (folder ? fs::is_directory(st) : fs::exists(st)) return "";
+  return folder ? "no such folder" : "no such file";
+}
+
 // Loads a rod model file for validation; its own errors (file, field, value) are passed on under `field`.
 std::shared_ptr<const rod::RodModel> load_rod(const Check& c, const std::string& field, const std::string& path) {
-  if (!fs::exists(path)) c.fail(field, "\"" + path + "\"", "no such file");
+  if (const auto why = missing(path); !why.empty()) c.fail(field, "\"" + path + "\"", why);
   try {
     return rod::load_model(path);
   } catch (const std::exception& e) {
@@ -171,7 +183,7 @@ constexpr const char* kTrainedFiles[] = {"dataset.pb", "forward1.pb", "forward2.
 
 void validate(const Scenario& s, const Check& c) {
   if (s.robot_model().empty()) c.fail("robot_model", "\"\"", "a rod model file is required");
-  if (!fs::exists(s.robot_model())) c.fail("robot_model", "\"" + s.robot_model() + "\"", "no such file");
+  if (const auto why = missing(s.robot_model()); !why.empty()) c.fail("robot_model", "\"" + s.robot_model() + "\"", why);
   std::shared_ptr<const rod::RodModel> trained_model;  // loaded only to compare with a phase's physics.model_file
   if (s.results_dir().empty()) c.fail("results_dir", "\"\"", "a results folder is required");
   if (s.has_domain() && s.domain() > 232) c.fail("domain", std::to_string(s.domain()), "must be 0-232");
@@ -195,9 +207,9 @@ void validate(const Scenario& s, const Check& c) {
   std::string trained_from;
   if (s.has_models_dir()) {
     // Already-trained models stand in for every TRAIN phase: the folder must hold what a TRAIN phase writes.
-    if (!fs::is_directory(s.models_dir())) c.fail("models_dir", "\"" + s.models_dir() + "\"", "no such folder");
+    if (const auto why = missing(s.models_dir(), true); !why.empty()) c.fail("models_dir", "\"" + s.models_dir() + "\"", why);
     for (const char* file : kTrainedFiles) {
-      if (!fs::exists(fs::path(s.models_dir()) / file)) {
+      if (!missing(fs::path(s.models_dir()) / file).empty()) {
         c.fail("models_dir", "\"" + s.models_dir() + "\"", std::string("has no ") + file + " (not a TRAIN phase's models folder)");
       }
     }
@@ -283,7 +295,7 @@ void validate(const Scenario& s, const Check& c) {
       double period_s = trained_period_s;
       std::string period_from = trained_from;
       if (co.has_model_file()) {
-        if (!fs::exists(co.model_file())) c.fail(pp + "controller.model_file", "\"" + co.model_file() + "\"", "no such file");
+        if (const auto why = missing(co.model_file()); !why.empty()) c.fail(pp + "controller.model_file", "\"" + co.model_file() + "\"", why);
         period_s = model_period(co.model_file());
         period_from = pp + "controller.model_file \"" + co.model_file() + "\"";
       } else if (!trained) {
@@ -306,7 +318,7 @@ void validate(const Scenario& s, const Check& c) {
       c.latency(pp + "planner.latency_s", pl.latency_s(), step);
       c.log_level(pp + "planner.launch", pl.launch());
       if (pl.has_workspace_file()) {
-        if (!fs::exists(pl.workspace_file())) c.fail(pp + "planner.workspace_file", "\"" + pl.workspace_file() + "\"", "no such file");
+        if (const auto why = missing(pl.workspace_file()); !why.empty()) c.fail(pp + "planner.workspace_file", "\"" + pl.workspace_file() + "\"", why);
       } else if (!trained) {
         c.fail(pp + "planner.workspace_file", "unset", "no dataset file and no earlier TRAIN phase to take it from");
       }

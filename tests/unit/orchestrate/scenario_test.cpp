@@ -99,6 +99,15 @@ TEST_F(ScenarioTest, ErrorsNameTheFileFieldAndValue) {
             std::string::npos);
 }
 
+// Found by libFuzzer (corpus: regression-file-name-too-long.bin): a file name longer than the system allows made
+// std::filesystem throw filesystem_error out of the validation, naming no field.
+TEST_F(ScenarioTest, AFileNameTooLongToLookUpIsNamedNotThrown) {
+  const std::string name(300, 'a');
+  const std::string e = error_of(R"(robot_model: ")" + name + R"(" results_dir: "o" phases { name: "t" kind: TRAIN })");
+  EXPECT_NE(e.find("s.pbtxt: robot_model = \""), std::string::npos) << e;
+  EXPECT_NE(e.find("\": cannot be looked up: File name too long"), std::string::npos) << e;
+}
+
 // A TRACK phase may run another plant (physics.model_file) with as many tendons as robot_model.
 TEST_F(ScenarioTest, APhaseMayRunAnotherPlantWithTheSameTendons) {
   std::ifstream in(std::string(SOFTLOOP_SOURCE_DIR) + "/deploy/configs/octopus-1section.pbtxt");
