@@ -219,7 +219,7 @@ const scenario::Phase* train_phase(const Scenario& s, const std::string& origin)
   return train;
 }
 
-Experiment with_quick(const Experiment& e) {
+Experiment with_quick(const Experiment& e, const std::string& origin) {
   Experiment q = e;
   for (const auto& a : e.quick().axes()) {
     bool replaced = false;
@@ -229,7 +229,7 @@ Experiment with_quick(const Experiment& e) {
         replaced = true;
       }
     }
-    if (!replaced) throw AxisError("quick.axes: \"" + axis_name(a) + "\" is not an axis of the experiment");
+    if (!replaced) throw AxisError(origin + ": quick.axes: \"" + axis_name(a) + "\" is not an axis of the experiment");
   }
   for (const auto& s : e.quick().set()) q.add_set(s);
   if (e.quick().has_repeats()) q.set_repeats(e.quick().repeats());
@@ -306,7 +306,7 @@ std::string model_file_name(const std::string& model_text) { return "models/" + 
 
 Design make_design(const Experiment& input, const std::string& origin, const std::string& base_dir, bool quick) {
   Design d;
-  d.experiment = quick ? with_quick(input) : input;
+  d.experiment = quick ? with_quick(input, origin) : input;
   d.origin = origin;
   d.quick = quick;
   const Experiment& e = d.experiment;

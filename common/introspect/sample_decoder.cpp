@@ -37,6 +37,7 @@ SampleDecoder::SampleDecoder(const TypeDescription& type) : type_(type) {
 SampleDecoder::~SampleDecoder() = default;
 
 bool SampleDecoder::deserialize(const std::vector<std::uint8_t>& bytes) {
+  if (bytes.size() < 4) return false;  // not even an encapsulation header (and memcpy of an empty vector's null data)
   auto& p = impl_->payload;
   if (p.max_size < bytes.size()) p.reserve(static_cast<std::uint32_t>(bytes.size()));
   std::memcpy(p.data, bytes.data(), bytes.size());
@@ -45,7 +46,7 @@ bool SampleDecoder::deserialize(const std::vector<std::uint8_t>& bytes) {
   // A reused DynamicData keeps the elements of a longer sequence from the previous sample: clear it first.
   impl_->data->clear_all_values();
   try {
-    return bytes.size() >= 4 && impl_->pubsub.deserialize(&p, impl_->data.get());
+    return impl_->pubsub.deserialize(&p, impl_->data.get());
   } catch (...) {  // Fast CDR throws NotEnoughMemoryException on truncated data
     return false;
   }

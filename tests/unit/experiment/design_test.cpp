@@ -183,7 +183,14 @@ TEST_F(DesignTest, LevelsSetSeveralFieldsAndQuickReplacesAxes) {
   EXPECT_DOUBLE_EQ(eff(d.points[0], 0).trainer().babble_duration_s(), 5);
   e.mutable_quick()->mutable_axes(0)->add_paths("x");
   e.mutable_quick()->mutable_axes(0)->set_name("nope");
-  EXPECT_THROW(make_design(e, "e.pbtxt", dir.path.string(), true), AxisError);
+  try {
+    make_design(e, "e.pbtxt", dir.path.string(), true);
+    FAIL() << "a quick axis that is not an axis of the experiment was accepted";
+  } catch (const AxisError& x) {
+    // the file is named (found by libFuzzer: corpus regression-quick-axis-names-no-file.bin)
+    EXPECT_NE(std::string(x.what()).find("e.pbtxt: quick.axes: \"nope\" is not an axis of the experiment"), std::string::npos)
+        << x.what();
+  }
 }
 
 TEST_F(DesignTest, PathsThatNameNothingAreRefusedNamingTheComponent) {

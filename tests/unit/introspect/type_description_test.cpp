@@ -174,6 +174,8 @@ TEST(TypeDescription, TruncatedBytesAreRefusedNotCrashed) {
   auto bytes = serialized<msg::PoseMeasurementPubSubType>(p);
   bytes.resize(10);
   EXPECT_THROW(decoder.decode(bytes), std::invalid_argument);
+  // an empty payload (found by libFuzzer, corpus regression-empty-payload.bin: memcpy from its null data)
+  EXPECT_THROW(decoder.decode({}), std::invalid_argument);
   EXPECT_THROW(from_json("{\"kind\": 3", "file.db"), std::invalid_argument);
   TypeDescription bad;
   bad.set_kind("union");
