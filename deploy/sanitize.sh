@@ -9,7 +9,7 @@ build=${BUILD_DIR:-$root/build-asan}
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 if [ ! -f "$build/CMakeCache.txt" ]; then
   "$root/deploy/install-deps.sh"
-  # -O1 (as ASan's documentation advises) with line tables (-g1) for the reports: quicker to build than -O2 -g
+  # -O1 (as ASan's documentation advises) with line tables (-g1) for the reports
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DCMAKE_CXX_FLAGS="$sanitize" \
     -DCMAKE_EXE_LINKER_FLAGS="$sanitize" -DCMAKE_SHARED_LINKER_FLAGS="$sanitize" -DSOFTLOOP_BUILD_BENCH=OFF >/dev/null
