@@ -228,22 +228,24 @@ std::optional<Subscription> Observer::subscribe(const std::string& topic, OnSamp
   t::DynamicType_ptr dynamic;
   {
     std::lock_guard lock(impl_->mutex);
-    std::vector<WriterQos> writers;
-    bool any = false;
+    std::vector<WriterQos> writers, readers;
+    const Endpoint* first_reader = nullptr;
     for (const auto& [g, e] : impl_->endpoints) {
-      if (!e.writer || e.topic != topic) continue;
-      writers.push_back(e.qos);
-      if (!any) first = e;
-      any = true;
+      if (e.topic != topic) continue;
+      if (e.writer && writers.empty()) first = e;
+      if (!e.writer && !first_reader) first_reader = &e;
+      (e.writer ? writers : readers).push_back(e.qos);
     }
-    if (!any) return std::nullopt;
+    if (writers.empty() && !first_reader) return std::nullopt;
+    if (writers.empty()) first = *first_reader;
     const auto type = impl_->types.find(first.type_name);
     if (type == impl_->types.end()) {
       const auto err = impl_->type_errors.find(first.type_name);
       if (err != impl_->type_errors.end()) throw std::runtime_error("topic " + topic + ": " + err->second);
       return std::nullopt;
     }
-    found = Subscription{topic, first.type_name, type->second, choose_reader_qos(writers)};
+    found = Subscription{topic, first.type_name, type->second,
+                         writers.empty() ? choose_reader_qos_from_readers(readers) : choose_reader_qos(writers)};
     dynamic = impl_->dynamic_types[first.type_name];
   }
   const Subscription& s = *found;

@@ -66,7 +66,8 @@ class Observer {
   std::optional<TypeDescription> type(const std::string& type_name) const;
   eprosima::fastrtps::types::DynamicType_ptr dynamic_type(const std::string& type_name) const;
 
-  // Creates a reader of `topic` once a writer and the type are known (QoS from choose_reader_qos). Returns
+  // Creates a reader of `topic` once a writer (or, before any writer, a reader) and the type are known (QoS from
+  // choose_reader_qos, or choose_reader_qos_from_readers). Returns
   // nothing when they are not known yet; throws std::runtime_error when Fast DDS refuses the reader.
   std::optional<Subscription> subscribe(const std::string& topic, OnSample on_sample);
 

@@ -1,6 +1,7 @@
 #include "introspect/reader_qos.hpp"
 
 #include <algorithm>
+#include <string>
 
 namespace softloop::introspect {
 
@@ -11,21 +12,35 @@ std::string ReaderChoice::text() const {
   return s;
 }
 
-ReaderChoice choose_reader_qos(const std::vector<WriterQos>& writers) {
+namespace {
+
+// `role`: "writer X is" (what it offers) or "reader X requests" (what it asks for)
+ReaderChoice weakest(const std::vector<WriterQos>& endpoints, const std::string& role, const std::string& verb) {
   ReaderChoice c;
-  for (const auto& w : writers) {
+  for (const auto& w : endpoints) {
     if (!w.reliable && c.reliable) {
       c.reliable = false;
-      c.notes.push_back("writer " + w.guid + " is BEST_EFFORT: reading best effort (samples it loses are lost)");
+      c.notes.push_back(role + " " + w.guid + " " + verb + " BEST_EFFORT: reading best effort (samples it loses are lost)");
     }
     if (w.durability == Durability::volatile_ && c.transient_local) {
       c.transient_local = false;
-      c.notes.push_back("writer " + w.guid + " is VOLATILE: reading volatile (no history for late joiners)");
+      c.notes.push_back(role + " " + w.guid + " " + verb + " VOLATILE: reading volatile (no history for late joiners)");
     }
     for (const auto& p : w.partitions) {
       if (std::find(c.partitions.begin(), c.partitions.end(), p) == c.partitions.end()) c.partitions.push_back(p);
     }
   }
+  return c;
+}
+
+}  // namespace
+
+ReaderChoice choose_reader_qos(const std::vector<WriterQos>& writers) { return weakest(writers, "writer", "is"); }
+
+ReaderChoice choose_reader_qos_from_readers(const std::vector<WriterQos>& readers) {
+  ReaderChoice c = weakest(readers, "reader", "requests");
+  c.notes.insert(c.notes.begin(), "no writer yet: QoS from what the topic's " + std::to_string(readers.size()) +
+                                      " reader(s) request, subscribed before the first sample");
   return c;
 }
 

@@ -9,6 +9,10 @@
 //   history: KEEP_ALL (history is not announced in discovery; keep-all never drops a sample the reader has not
 //     taken; the recorder and the statistics take every sample).
 // Each downgrade is explained in `notes`, naming the writer.
+// Before any writer exists, the topic's readers stand for the writers to come: a reader requesting a QoS
+// matches only writers offering at least that, so the weakest request over all readers (the same rule, applied
+// to what they request) matches every writer any of them will match, and the introspecting reader is in place
+// before the first sample is published.
 
 #include <string>
 #include <vector>
@@ -17,7 +21,7 @@ namespace softloop::introspect {
 
 enum class Durability { volatile_ = 0, transient_local = 1, transient = 2, persistent = 3 };
 
-struct WriterQos {
+struct WriterQos {  // also what a reader requests
   std::string guid;
   bool reliable = true;
   Durability durability = Durability::volatile_;
@@ -33,5 +37,6 @@ struct ReaderChoice {
 };
 
 ReaderChoice choose_reader_qos(const std::vector<WriterQos>& writers);
+ReaderChoice choose_reader_qos_from_readers(const std::vector<WriterQos>& readers);  // no writer discovered yet
 
 }  // namespace softloop::introspect

@@ -93,7 +93,8 @@ introspect::RecordSummary record(const RecorderOptions& o, const std::function<b
   while (!stop_requested()) {
     if (o.duration_s > 0 && std::chrono::duration<double>(SteadyClock::now() - t0).count() >= o.duration_s) break;
     for (const auto& e : observer.endpoints()) {
-      if (!e.writer || topics.count(e.topic) || refused.count(e.topic) || !topic_matches(o.topics, e.topic)) continue;
+      // a reader's topic too: subscribed before its writer exists, nothing a short-lived writer sends is missed
+      if (topics.count(e.topic) || refused.count(e.topic) || !topic_matches(o.topics, e.topic)) continue;
       std::optional<introspect::Subscription> s;
       try {
         s = observer.subscribe(e.topic, [&queue_mutex, &queue](introspect::Received&& r) {

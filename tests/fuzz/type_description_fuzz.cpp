@@ -8,12 +8,32 @@
 #include <cstring>
 #include <vector>
 
+#include <fastdds/dds/log/Log.hpp>
+#include <fastrtps/types/DynamicDataFactory.h>
+
 #include "fuzz_support.hpp"
 #include "introspect/sample_decoder.hpp"
 #include "introspect/type_description.hpp"
 
+namespace {
+
+// Fast DDS 2.9 leaves some DynamicData registered with its DynamicDataFactory (hundreds of thousands of inputs
+// leave enough); its static releaser deletes them after the Log singleton is gone, and the error a nested delete
+// logs crashed the process after its last input (SEGV in Log::QueueLog). An exit handler registered once Log
+// exists runs before Log is destroyed: the factory is released there, while Log can still take the message.
+void release_dynamic_data_at_exit() {
+  static const bool registered = [] {
+    (void)eprosima::fastdds::dds::Log::GetVerbosity();  // Log's resources exist before the handler is registered
+    return std::atexit([] { eprosima::fastrtps::types::DynamicDataFactory::delete_instance(); }) == 0;
+  }();
+  if (!registered) std::abort();
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace softloop;
+  release_dynamic_data_at_exit();
   const auto* nul = static_cast<const std::uint8_t*>(std::memchr(data, 0, size));
   const std::size_t json_size = nul ? static_cast<std::size_t>(nul - data) : size;
   const std::string json = fuzz::text(data, json_size);

@@ -21,10 +21,12 @@ printf 't,T0,T1,T2\n0,0.5,0,0\n0.3,1.5,0.2,0\n0.75,0,1.0,1.0\n1.2,0.3,0.3,2.5\n'
 # 1. the original run, recorded
 "$bin/softloop-record" --domain "$d1" --out "$tmp/run.db" --topics RobotState,TendonCommand > "$tmp/record.json" 2> "$tmp/record.log" & rec=$!; pids+=($rec)
 "$bin/softloop-physics" --domain "$d1" "${physics_args[@]}" --participants cmd > "$tmp/physics1.log" 2>&1 & ph=$!; pids+=($ph)
+# both topics subscribed before cmd starts: TendonCommand from the physics' reader, before cmd's writer exists
 for i in $(seq 200); do grep -q "recording softloop/RobotState" "$tmp/record.log" && break; sleep 0.05; done
+for i in $(seq 200); do grep -q "recording softloop/TendonCommand" "$tmp/record.log" && break; sleep 0.05; done
+grep -q "recording softloop/TendonCommand" "$tmp/record.log" || { echo "FAIL: TendonCommand not subscribed from the physics' reader"; cat "$tmp/record.log"; exit 1; }
 "$bin/softloop-cmd" --domain "$d1" --inputs "$tmp/tensions.csv" --log-level warn > "$tmp/cmd.log" 2>&1
 wait "$ph"
-for i in $(seq 200); do grep -q "recording softloop/TendonCommand" "$tmp/record.log" && break; sleep 0.05; done
 sleep 2
 kill -INT "$rec"; wait "$rec"
 cat "$tmp/record.log"

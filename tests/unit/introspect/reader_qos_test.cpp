@@ -33,5 +33,19 @@ TEST(ReaderQos, EveryWritersPartitionOnce) {
   EXPECT_EQ(c.partitions, (std::vector<std::string>{"a", "b", "c"}));
 }
 
+TEST(ReaderQos, WithoutWritersTheWeakestReaderRequestMatchesEveryWriterTheReadersWill) {
+  const auto strong = choose_reader_qos_from_readers({{"r1", true, Durability::transient_local, {"p"}}});
+  EXPECT_EQ(strong.text(), "RELIABLE TRANSIENT_LOCAL KEEP_ALL partition=p");
+  ASSERT_EQ(strong.notes.size(), 1u);
+  EXPECT_NE(strong.notes[0].find("no writer yet"), std::string::npos);
+
+  const auto weak = choose_reader_qos_from_readers({{"r1", true, Durability::transient_local, {}},
+                                                    {"r2", false, Durability::volatile_, {}}});
+  EXPECT_EQ(weak.text(), "BEST_EFFORT VOLATILE KEEP_ALL");
+  ASSERT_EQ(weak.notes.size(), 3u);
+  EXPECT_NE(weak.notes[1].find("reader r2 requests BEST_EFFORT"), std::string::npos);
+  EXPECT_NE(weak.notes[2].find("reader r2 requests VOLATILE"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace softloop::introspect
