@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Usage: deploy/compose-test.sh [--scenario FILE] [BUILD_DIR]   (default build/; ctest -R compose.run: --if-enabled)
+# Usage: deploy/compose-test.sh [--scenario FILE] [--secure] [BUILD_DIR]   (default build/; ctest -R compose.run: --if-enabled)
 # docker-compose for real: a scenario's processes as compose services, on the host network and on a bridge network
 # through softloop-discovery, each run against a local softloop-run of the same scenario: lockstep, so every state,
 # command, tracking row and model file must be identical, byte for byte (a model file but for the training's wall
@@ -11,6 +11,8 @@
 #   4. Compose file: deploy/compose-generate.py for the scenario, on a domain reserved for this run.
 #   5. Each profile: `up`; each phase's recorder is stopped (SIGTERM) once the rest of its phase has exited; every
 #      container must exit with 0; then `down` (containers and network removed).
+# --secure: the same secured with DDS Security (deploy/security/make-security.sh into the work folder, the local
+# run and the compose file both with --security), host profile only (Fast DDS 2.9's discovery server has none).
 # Skips (exit 77, with the reason) where Docker cannot run: not root, no docker/dockerd/docker-compose, or a daemon
 # that does not start. --if-enabled (ctest): skips unless SOFTLOOP_COMPOSE_TEST=1 (a long check: minutes).
 # Needs deploy/install-deps.sh's docker.io, docker-compose and debootstrap.
@@ -27,6 +29,11 @@ scenario=$root/deploy/scenarios/compose-check.pbtxt
 if [ "${1:-}" = "--scenario" ]; then
   scenario=$(realpath "$2") || exit 1
   shift 2
+fi
+secure=0
+if [ "${1:-}" = "--secure" ]; then
+  secure=1
+  shift
 fi
 build=$(cd "${1:-$root/build}" && pwd) || exit 1
 bin=$build/bin
@@ -103,9 +110,14 @@ step "image $image built"
 
 # 4. the compose file and the reference, on a domain no one else uses
 domain=$("$bin/softloop-run" --reserve-domain-for $$) || fail "no free DDS domain"
+secured=()
+if [ "$secure" = 1 ]; then
+  "$root/deploy/security/make-security.sh" "$work/security" >"$work/security.log" 2>&1 || fail "make-security.sh failed"
+  secured=(--security "$work/security")
+fi
 /usr/bin/python3 "$root/deploy/compose-generate.py" "$bin/softloop-run" "$scenario" "$work/compose.yaml" --domain "$domain" \
-  || fail "compose-generate.py failed"
-"$bin/softloop-run" --scenario "$scenario" --results-dir "$work/local" --domain "$domain" --no-plots \
+  "${secured[@]}" || fail "compose-generate.py failed"
+"$bin/softloop-run" --scenario "$scenario" --results-dir "$work/local" --domain "$domain" --no-plots "${secured[@]}" \
   >"$work/local.log" 2>&1 || fail "softloop-run of the scenario failed"
 step "local softloop-run done (domain $domain)"
 phases=$(awk '/^  [a-z_]+-recorder:$/ && !/bridge-/ { sub(/^  /, ""); sub(/-recorder:$/, ""); print }' "$work/compose.yaml")
@@ -174,7 +186,7 @@ run_profile() {
   step "$profile: $n files identical to softloop-run's, $(cat "$work/$profile.seconds") s"
 }
 run_profile host
-run_profile bridge
+[ "$secure" = 1 ] || run_profile bridge
 
 left=$(cleanup_problems /dev/null "$work/shm-before")
 [ -z "$left" ] || fail "$left"
@@ -184,5 +196,10 @@ s = json.load(open(sys.argv[1]))
 print(", ".join("%s RMS %.7f mm" % (p, s[p]["rms_error_m"] * 1e3) for p in s["phases"] if "rms_error_m" in s[p]))
 EOF
 )
-echo "compose-test: host and bridge (softloop-discovery) runs identical to softloop-run (${rms:-see summary.json});" \
-  "host $(cat "$work/host.seconds") s, bridge $(cat "$work/bridge.seconds") s, total $(($(date +%s) - t0)) s"
+if [ "$secure" = 1 ]; then
+  echo "compose-test: secured host run (DDS Security) identical to a secured softloop-run (${rms:-see summary.json});" \
+    "host $(cat "$work/host.seconds") s, total $(($(date +%s) - t0)) s"
+else
+  echo "compose-test: host and bridge (softloop-discovery) runs identical to softloop-run (${rms:-see summary.json});" \
+    "host $(cat "$work/host.seconds") s, bridge $(cat "$work/bridge.seconds") s, total $(($(date +%s) - t0)) s"
+fi

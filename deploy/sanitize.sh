@@ -15,9 +15,14 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
     -DCMAKE_EXE_LINKER_FLAGS="$sanitize" -DCMAKE_SHARED_LINKER_FLAGS="$sanitize" -DSOFTLOOP_BUILD_BENCH=OFF >/dev/null
 fi
 BUILD_DIR=$build "$root/deploy/build.sh"
-# Every process the tests start inherits these (softloop-run's children too).
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:halt_on_error=1:detect_stack_use_after_return=0}
+# Every process the tests start inherits these (softloop-run's children too). new_delete_type_mismatch=0: Debian's
+# Fast DDS 2.9 deletes every DataReader's StatisticsReaderImpl (64 B) through ~RTPSReader as a 56-byte object, so
+# every process that deletes a DDS reader stopped there; ASan has no suppression for one library's sized deletes.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:halt_on_error=1:detect_stack_use_after_return=0:new_delete_type_mismatch=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/deploy/sanitizers/lsan.supp:print_suppressions=0}
 cd "$build"
-ctest --output-on-failure -j2 "$@"
+# Left out: tests.none_vanished holds the Release build's list, benchmarks' tests included (this build has none);
+# results.physics runs the known-answer tests again for the README's table (they run here as unit tests, Quadrature.*
+# and Integration.*), over its 120 s under ASan.
+ctest --output-on-failure -j2 -E '^(tests\.none_vanished|results\.physics)$' "$@"

@@ -39,7 +39,9 @@ MpcLaw::MpcLaw(std::shared_ptr<const ForwardModel> model, MpcOptions options)
   C_.resize(3, m_);
   lo_.resize(nu_);
   hi_.resize(nu_);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(nu_);
+  // sized once here, with its status set: Eigen's LLT(size) leaves it undefined and moving that is undefined
+  // behaviour (UBSan, deploy/test.sh --sanitize)
+  llt_.compute(Eigen::MatrixXd::Identity(nu_, nu_));
 }
 
 void MpcLaw::reset() {

@@ -87,7 +87,7 @@ struct RawType::Keyer {
       unsigned int len = 0;
       if (EVP_Digest(key.data(), key.size(), digest, &len, EVP_md5(), nullptr) != 1 || len != 16) return false;
       std::memcpy(hash, digest, 16);
-    } else {
+    } else if (!key.empty()) {  // (an empty vector's data() may be null: no memcpy from it)
       std::memcpy(hash, key.data(), std::min<std::size_t>(key.size(), 16));
     }
     for (int i = 0; i < 16; ++i) handle.value[i] = hash[i];
@@ -140,6 +140,7 @@ bool RawType::getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* han
   if (!m_isGetKeyDefined || !keyer_) return false;
   auto& bytes = static_cast<RawSample*>(data)->bytes;
   if (keyer_->from_bytes(bytes, *handle, force_md5)) return true;
+  if (bytes.empty()) return false;
   SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
   std::memcpy(payload.data, bytes.data(), bytes.size());
   payload.length = static_cast<std::uint32_t>(bytes.size());

@@ -63,6 +63,18 @@ Store::Store(const std::string& path, Mode mode) : path_(path) {
     db_ = nullptr;
     throw std::runtime_error(path + ": cannot open: " + msg);
   }
+  try {
+    open_as(mode);
+  } catch (...) {  // the destructor does not run for a constructor that throws: close what is open
+    sqlite3_finalize(insert_message_);
+    sqlite3_finalize(insert_gap_);
+    sqlite3_close(db_);
+    throw;
+  }
+}
+
+void Store::open_as(Mode mode) {
+  const std::string& path = path_;
   sqlite3_busy_timeout(db_, 2000);
   if (mode == Mode::create) {
     exec("PRAGMA journal_mode=WAL");

@@ -87,6 +87,7 @@ class Store {
   void for_each(const std::vector<std::int64_t>& topic_ids, const std::function<void(const MessageRow&)>& f) const;
 
  private:
+  void open_as(Mode mode);  // the constructor's work once the file is open: schema (create) or format check (read)
   void exec(const std::string& sql) const;
   [[noreturn]] void fail(const std::string& what) const;
   sqlite3_stmt* prepare(const std::string& sql) const;

@@ -166,7 +166,7 @@ int listen(Observer& obs, const std::string& verb, const Options& o, TopicSummar
     });
     if (sub) break;
     if (SteadyClock::now() > wait_end) {
-      std::fprintf(stderr, "softloop-topic: no writer of %s with a known type on domain %d within %g s\n", o.topic.c_str(),
+      std::fprintf(stderr, "softloop-topic: no writer or reader of %s with a known type on domain %d within %g s\n", o.topic.c_str(),
                    o.domain, o.wait_s);
       return 1;
     }
@@ -305,6 +305,10 @@ int listen(Observer& obs, const std::string& verb, const Options& o, TopicSummar
   if (obs.incompatible_qos() > 0) {
     std::fprintf(stderr, "softloop-topic: %llu writers of %s have a QoS this reader cannot match (%s)\n",
                  static_cast<unsigned long long>(obs.incompatible_qos()), topic.c_str(), sub->qos.text().c_str());
+  }
+  if (!s.matched()) {  // subscribed from the topic's readers, but no writer ever matched
+    std::fprintf(stderr, "softloop-topic: no writer of %s matched on domain %d in %.3g s\n", topic.c_str(), o.domain, wall);
+    return 1;
   }
   return 0;
 }

@@ -5,5 +5,6 @@ if(TARGET softloop-run AND TARGET softloop-physics AND TARGET softloop-sensing A
    AND TARGET softloop-planner AND TARGET softloop-controller)
   add_test(NAME loop.short_pipeline
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop_test.sh $<TARGET_FILE:softloop-run> ${PROJECT_SOURCE_DIR}/deploy/scenarios/short.pbtxt)
-  set_tests_properties(loop.short_pipeline PROPERTIES LABELS multiprocess TIMEOUT 180)
+  # 31 s in the Release build; 104-180 s and more under ASan (deploy/test.sh --sanitize) beside other tests
+  set_tests_properties(loop.short_pipeline PROPERTIES LABELS multiprocess TIMEOUT 420)
 endif()

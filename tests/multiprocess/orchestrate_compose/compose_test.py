@@ -4,10 +4,13 @@
 deploy/compose.yaml is deploy/compose-generate.py's output for softloop-run's default scenario, and its services
 (both profiles, as docker-compose resolves them) start exactly the processes of that scenario with the same
 command lines, in the image's layout (source at /softloop, binaries in /softloop/build/bin, results in /results,
-domain 0)."""
+domain 0). The secured file (compose-generate.py --security DIR) runs the same processes with their identities in
+/security, mounted read-only from DIR, and has no bridge profile (Fast DDS 2.9's discovery server is unsecured)."""
+import os
 import shlex
 import subprocess
 import sys
+import tempfile
 
 import yaml
 
@@ -52,6 +55,34 @@ for profile, prefix in (("host", ""), ("bridge", "bridge-")):
         failures.append("bridge: no softloop-discovery service")
     if "results" not in services:
         failures.append(f"{profile}: no results service (it makes the phase folders)")
+with tempfile.TemporaryDirectory() as tmp:
+    sec = os.path.join(tmp, "security")
+    subprocess.run([f"{root}/deploy/security/make-security.sh", sec], check=True, capture_output=True)
+    scenario = f"{root}/deploy/scenarios/default.pbtxt"
+    printed = subprocess.run(
+        [run, "--scenario", scenario, "--print-commands", "--bin-dir", "/softloop/build/bin", "--results-dir",
+         "/results", "--domain", "0", "--security", sec], check=True, capture_output=True, text=True).stdout
+    secured = {}
+    for line in printed.splitlines():
+        phase, process, command = line.split(" ", 2)
+        secured[f"{phase}-{process}"] = shlex.split(command.replace(sec, "/security").replace(root, "/softloop"))
+    path = os.path.join(tmp, "secured.yaml")
+    subprocess.run(["/usr/bin/python3", f"{root}/deploy/compose-generate.py", run, scenario, path, "--security", sec],
+                   check=True)
+    config = subprocess.run([compose, "-f", path, "--profile", "host", "--profile", "bridge", "config"],
+                            check=True, capture_output=True, text=True).stdout
+    services = {n: s for n, s in yaml.safe_load(config)["services"].items() if n != "results"}
+    if set(services) != set(secured):
+        failures.append(f"secured: services {sorted(services)} != processes {sorted(secured)} (host profile only)")
+    for name, argv in secured.items():
+        if "--security" not in argv:
+            failures.append(f"secured: softloop-run --print-commands gives {name} no --security")
+        if name in services and services[name]["command"] != argv:
+            failures.append(f"secured: {name}: compose runs\n  {services[name]['command']}\nsoftloop-run runs\n  {argv}")
+        # docker-compose 1.29 prints SOURCE:TARGET:MODE
+        mounts = [v for v in services.get(name, {}).get("volumes", []) if str(v).split(":")[1:2] == ["/security"]]
+        if mounts != [f"{sec}:/security:ro"]:
+            failures.append(f"secured: {name} does not mount {sec} read-only at /security: {mounts}")
 if failures:
     sys.exit("\n".join(failures))
-print(f"compose: {len(expected)} services per profile match softloop-run --print-commands")
+print(f"compose: {len(expected)} services per profile match softloop-run --print-commands; secured too")
