@@ -1,6 +1,8 @@
 // softloop-cmd: publishes scripted tendon commands from a CSV (t,T0,T1,…; zero-order hold) as a lockstep
 // participant, and optionally records the poses it receives (for tests and for poking at the arm).
+#include <chrono>
 #include <optional>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -23,6 +25,7 @@ int main(int argc, char** argv) {
   p.name = "cmd";
   p.stage = 2;
   std::string inputs, record;
+  double linger_s = 0;
   app::add_log_level_option(cli, log_level);
   dds::add_service_options(cli, service);
   cli.add_option("--inputs", inputs, "CSV with header t,T0,T1,... (s, N); each row holds until the next")
@@ -30,6 +33,11 @@ int main(int argc, char** argv) {
   cli.add_option("--record", record, "write every PoseMeasurement received to this CSV");
   cli.add_option("--name", p.name, "participant name (physics --participants lists it)")->capture_default_str();
   cli.add_option("--stage", p.stage, "lockstep stage (2: after sensing, so recorded poses are those of the step)")
+      ->capture_default_str();
+  cli.add_option("--linger", linger_s,
+                 "[s] after the run, keep the commands' writer (its transient-local history) this long for observers "
+                 "that have not matched it yet, e.g. a softloop-record started with the run (SIGINT ends it)")
+      ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
   CLI11_PARSE(cli, argc, argv);
 
@@ -85,6 +93,10 @@ int main(int argc, char** argv) {
         },
         [] { return app::stop_requested(); });
     spdlog::info("{} commands published, {} poses recorded, {} steps", commands, poses, result.steps);
+    const auto linger_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(linger_s);
+    while (std::chrono::steady_clock::now() < linger_end && !app::stop_requested()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
     if (file) {
       if (result.outcome == cosim::RunOutcome::finished) {
         file->commit();

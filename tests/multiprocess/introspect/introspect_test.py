@@ -129,7 +129,8 @@ def case_hz_1khz():
     s = last_json(r.stdout)
     print(json.dumps(s))
     check(abs(s["rate_hz"] - 1000) <= 5, "hz within 0.5 %% of 1 kHz from source timestamps: %s" % s["rate_hz"])
-    check(abs(s["reception_rate_hz"] - 1000) <= 5, "hz within 0.5 %% of 1 kHz from reception: %s" % s["reception_rate_hz"])
+    # reception times carry the host's scheduling: 1000.03-1000.11 Hz idle, 1010 Hz once beside a 2-job build
+    check(abs(s["reception_rate_hz"] - 1000) <= 20, "hz within 2 %% of 1 kHz from reception: %s" % s["reception_rate_hz"])
     check(int(s["samples"]) >= 4500, "about 5000 samples in 5 s: %s" % s["samples"])
     # what it costs is a benchmark's (tests/bench/introspect/hz_cpu.sh), not a timed test's; here only that it is told
     check(0 < s["cpu_fraction"] < 1, "its CPU fraction is reported: %s" % s["cpu_fraction"])

@@ -25,7 +25,8 @@ printf 't,T0,T1,T2\n0,0.5,0,0\n0.3,1.5,0.2,0\n0.75,0,1.0,1.0\n1.2,0.3,0.3,2.5\n'
 for i in $(seq 200); do grep -q "recording softloop/RobotState" "$tmp/record.log" && break; sleep 0.05; done
 for i in $(seq 200); do grep -q "recording softloop/TendonCommand" "$tmp/record.log" && break; sleep 0.05; done
 grep -q "recording softloop/TendonCommand" "$tmp/record.log" || { echo "FAIL: TendonCommand not subscribed from the physics' reader"; cat "$tmp/record.log"; exit 1; }
-"$bin/softloop-cmd" --domain "$d1" --inputs "$tmp/tensions.csv" --log-level warn > "$tmp/cmd.log" 2>&1
+# cmd lives about as long as discovery takes under load: --linger keeps its writer until the recorder has matched it
+"$bin/softloop-cmd" --domain "$d1" --inputs "$tmp/tensions.csv" --log-level warn --linger 3 > "$tmp/cmd.log" 2>&1
 wait "$ph"
 sleep 2
 kill -INT "$rec"; wait "$rec"
