@@ -251,6 +251,7 @@ std::optional<Subscription> Observer::subscribe(const std::string& topic, OnSamp
   const Subscription& s = *found;
   // a discovered type too large to decode is refused here, before a reader or a DynamicData is made of it
   check_array_elements(s.type);
+  check_sequence_elements(s.type);
 
   fdds::DomainParticipant* p = impl_->participant;
   fdds::Topic*& dds_topic = impl_->topics[topic];  // only this thread touches topics

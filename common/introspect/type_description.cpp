@@ -131,6 +131,45 @@ void check_array_elements(const TypeDescription& d) {
   }
 }
 
+std::uint64_t min_serialized_size(const TypeDescription& d) {
+  // the fewest CDR bytes a value can take (alignment aside): strings, enums and sequences at least their 4-byte
+  // length or value; an array its elements; a struct the sum of its members; an empty struct none
+  if (const std::size_t p = primitive_size(d.kind())) return p;
+  if (d.kind() == "string" || d.kind() == "enum" || d.kind() == "sequence") return 4;
+  if (d.kind() == "array") {
+    std::uint64_t n = 1;
+    for (const auto b : d.bounds()) n = b == 0 ? 0 : std::min<std::uint64_t>(n * b, 1u << 30);
+    return n == 0 ? 0 : std::min<std::uint64_t>(n * min_serialized_size(d.element()), 1u << 30);
+  }
+  if (d.kind() == "struct") {
+    std::uint64_t n = 0;
+    for (const auto& m : d.members()) n = std::min<std::uint64_t>(n + min_serialized_size(m.type()), 1u << 30);
+    return n;
+  }
+  return 0;
+}
+
+namespace {
+
+void check_sequences(const TypeDescription& d, const std::string& root, const std::string& path) {
+  if (d.kind() == "sequence") {
+    if (min_serialized_size(d.element()) == 0) {
+      throw std::invalid_argument("type " + root + ": " + path + ": a sequence of elements that serialize to no bytes (" +
+                                  d.element().kind() + " " + d.element().name() +
+                                  "): a sample's length field alone would make Fast DDS create that many elements");
+    }
+    check_sequences(d.element(), root, path + "[]");
+  } else if (d.kind() == "array") {
+    check_sequences(d.element(), root, path + "[]");
+  } else if (d.kind() == "struct") {
+    for (const auto& m : d.members()) check_sequences(m.type(), root, path.empty() ? m.name() : path + "." + m.name());
+  }
+}
+
+}  // namespace
+
+void check_sequence_elements(const TypeDescription& d) { check_sequences(d, d.name(), ""); }
+
 namespace {
 
 // Fast DDS's builders return a null builder or type, with only a log line, for a description it finds
@@ -181,6 +220,7 @@ t::DynamicType_ptr build_type(const TypeDescription& d) {
 
 t::DynamicType_ptr build(const TypeDescription& d) {
   check_array_elements(d);
+  check_sequence_elements(d);
   return build_type(d);
 }
 

@@ -15,7 +15,8 @@
 namespace softloop::introspect {
 
 TypeDescription describe(const eprosima::fastrtps::types::DynamicType_ptr& type);
-// Throws std::invalid_argument for a type with more than kMaxArrayElements array elements (check_array_elements).
+// Throws std::invalid_argument for a type with more than kMaxArrayElements array elements (check_array_elements)
+// or a sequence of elements that serialize to no bytes (check_sequence_elements).
 eprosima::fastrtps::types::DynamicType_ptr build(const TypeDescription& description);
 
 // [-] the most elements a type may hold in its fixed-size arrays, nested ones multiplied out: Fast DDS 2.9's
@@ -24,6 +25,12 @@ inline constexpr std::uint64_t kMaxArrayElements = 1u << 20;
 std::uint64_t array_elements(const TypeDescription& description);
 // Throws std::invalid_argument naming the type when it holds more than kMaxArrayElements array elements.
 void check_array_elements(const TypeDescription& description);
+// [B] the fewest CDR bytes a value of the type takes (alignment aside; an empty struct: 0).
+std::uint64_t min_serialized_size(const TypeDescription& description);
+// Throws std::invalid_argument naming the type and member when a sequence's elements can serialize to no bytes
+// (an empty struct, arrays of them): Fast DDS 2.9 neither checks a sequence's length against its bound nor
+// against the bytes left, so one sample of such a type made it create ~2e9 elements (minutes, then out of memory).
+void check_sequence_elements(const TypeDescription& description);
 
 // IDL-like text, one member per line: "struct softloop::msg::PoseMeasurement {\n  @key string<32> robot_id;\n ...}".
 std::string to_idl(const TypeDescription& description);

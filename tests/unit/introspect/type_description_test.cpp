@@ -228,6 +228,30 @@ TEST(TypeDescription, ATypeFastDdsCannotBuildIsRefusedByName) {
   EXPECT_THROW(SampleDecoder{d}, std::invalid_argument);
 }
 
+// Found by libFuzzer (corpus: regression-sequence-of-empty-structs.bin): a sequence<RosterEntry, 32> whose element
+// holds only an array of empty structs; one sample's length field (~2e9) made Fast DDS 2.9 create that many
+// elements, none of which reads a byte (7 min 47 s, then out of memory).
+TEST(TypeDescription, ASequenceOfElementsThatSerializeToNoBytesIsRefused) {
+  const TypeDescription d = from_json(
+      R"({"kind":"struct","name":"Clock","members":[{"name":"ror","type":{"kind":"sequence","bounds":[32],)"
+      R"("element":{"kind":"struct","name":"RosterEntry","members":[{"name":"counts","type":{"kind":"array",)"
+      R"("bounds":[7],"element":{"kind":"struct"}}}]}}}]})",
+      "test");
+  EXPECT_EQ(min_serialized_size(d.members(0).type().element()), 0u);
+  try {
+    build(d);
+    FAIL() << "built a sequence of empty structs";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("type Clock: ror: a sequence of elements that serialize to no bytes"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_THROW(SampleDecoder{d}, std::invalid_argument);
+  // every softloop type can be decoded: each sequence element takes at least one byte
+  for (const char* name : {"softloop::msg::Status", "softloop::msg::RobotState", "softloop::msg::PoseMeasurement"}) {
+    EXPECT_NO_THROW(check_sequence_elements(discovered(name))) << name;
+  }
+}
+
 TEST(RawType, KeyHashOfARebuiltTypeEqualsTheGeneratedOne) {
   const auto d = from_json(to_json(discovered("softloop::msg::PoseMeasurement")), "test");
   RawType raw("softloop::msg::PoseMeasurement", true, 0, build(d));
