@@ -45,22 +45,18 @@ bool SampleDecoder::deserialize(const std::vector<std::uint8_t>& bytes) {
   p.pos = 0;
   // A reused DynamicData keeps the elements of a longer sequence from the previous sample: clear it first.
   impl_->data->clear_all_values();
-  bool ok = false;
   try {
-    ok = impl_->pubsub.deserialize(&p, impl_->data.get());
+    return impl_->pubsub.deserialize(&p, impl_->data.get());
   } catch (...) {  // Fast CDR throws NotEnoughMemoryException on truncated data
+    return false;
   }
-  if (!ok) impl_->data->clear_all_values();  // nothing of a refused sample is kept
-  return ok;
 }
 
 DecodedSample SampleDecoder::decode(const std::vector<std::uint8_t>& bytes) {
   if (!deserialize(bytes)) {
     throw std::invalid_argument(std::to_string(bytes.size()) + " bytes are not a sample of " + type_.name());
   }
-  DecodedSample d = introspect::decode(type_, *impl_->data);
-  impl_->data->clear_all_values();  // the sample's sequence elements are not kept until the next one
-  return d;
+  return introspect::decode(type_, *impl_->data);
 }
 
 namespace {
@@ -133,7 +129,6 @@ bool SampleDecoder::index(const std::vector<std::uint8_t>& bytes, std::string& r
     std::int64_t v = 0;
     if (impl_->data->get_int64_value(v, *impl_->sim_time) == t::ReturnCode_t::RETCODE_OK) sim_time_ns = v;
   }
-  impl_->data->clear_all_values();
   return true;
 }
 
