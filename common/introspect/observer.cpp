@@ -272,12 +272,11 @@ std::optional<Subscription> Observer::subscribe(const std::string& topic, OnSamp
   rq.reliability().kind = s.qos.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   rq.durability().kind = s.qos.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
   rq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  // keep-all: a writer blocks (reliable) rather than lose a sample this reader has not taken yet; any number of
-  // instances (robots, participants), 4096 untaken samples each (0 = unlimited; Fast DDS refuses a finite total
-  // with unlimited instances)
-  rq.resource_limits().max_instances = 0;
+  // keep-all: a writer blocks (reliable) rather than lose a sample this reader has not taken yet; room for
+  // 64 instances (robots, participants) of 4096 untaken samples each
+  rq.resource_limits().max_instances = 64;
   rq.resource_limits().max_samples_per_instance = 4096;
-  rq.resource_limits().max_samples = 0;
+  rq.resource_limits().max_samples = 64 * 4096;
   rq.resource_limits().allocated_samples = 256;
   rq.data_sharing().off();
   reader->reader = reader->subscriber->create_datareader(dds_topic, rq, reader.get(), fdds::StatusMask::all());
