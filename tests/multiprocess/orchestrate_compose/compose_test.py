@@ -15,20 +15,30 @@ import tempfile
 import yaml
 
 run, root, compose = sys.argv[1:4]
-printed = subprocess.run(
-    [run, "--scenario", f"{root}/deploy/scenarios/default.pbtxt", "--print-commands", "--bin-dir",
-     "/softloop/build/bin", "--results-dir", "/results", "--domain", "0"],
-    check=True, capture_output=True, text=True).stdout
-expected = {}
-for line in printed.splitlines():
-    phase, process, command = line.split(" ", 2)
-    expected[f"{phase}-{process}"] = shlex.split(command.replace(root, "/softloop"))
+scenario = f"{root}/deploy/scenarios/default.pbtxt"
+
+
+def commands(*extra, rename=()):
+    """{PHASE-PROCESS: argv} as softloop-run --print-commands gives them in the image's layout."""
+    printed = subprocess.run(
+        [run, "--scenario", scenario, "--print-commands", "--bin-dir", "/softloop/build/bin", "--results-dir",
+         "/results", "--domain", "0", *extra], check=True, capture_output=True, text=True).stdout
+    out = {}
+    for line in printed.splitlines():
+        phase, process, command = line.split(" ", 2)
+        for a, b in (*rename, (root, "/softloop")):
+            command = command.replace(a, b)
+        out[f"{phase}-{process}"] = shlex.split(command)
+    return out
+
+
+expected = commands()
 if not expected:
     sys.exit("softloop-run --print-commands printed nothing")
 
 failures = []
 generated = subprocess.run(
-    ["/usr/bin/python3", f"{root}/deploy/compose-generate.py", run, f"{root}/deploy/scenarios/default.pbtxt"],
+    ["/usr/bin/python3", f"{root}/deploy/compose-generate.py", run, scenario],
     check=True, capture_output=True, text=True).stdout
 with open(f"{root}/deploy/compose.yaml") as f:
     if f.read() != generated:
@@ -58,14 +68,7 @@ for profile, prefix in (("host", ""), ("bridge", "bridge-")):
 with tempfile.TemporaryDirectory() as tmp:
     sec = os.path.join(tmp, "security")
     subprocess.run([f"{root}/deploy/security/make-security.sh", sec], check=True, capture_output=True)
-    scenario = f"{root}/deploy/scenarios/default.pbtxt"
-    printed = subprocess.run(
-        [run, "--scenario", scenario, "--print-commands", "--bin-dir", "/softloop/build/bin", "--results-dir",
-         "/results", "--domain", "0", "--security", sec], check=True, capture_output=True, text=True).stdout
-    secured = {}
-    for line in printed.splitlines():
-        phase, process, command = line.split(" ", 2)
-        secured[f"{phase}-{process}"] = shlex.split(command.replace(sec, "/security").replace(root, "/softloop"))
+    secured = commands("--security", sec, rename=((sec, "/security"),))
     path = os.path.join(tmp, "secured.yaml")
     subprocess.run(["/usr/bin/python3", f"{root}/deploy/compose-generate.py", run, scenario, path, "--security", sec],
                    check=True)
