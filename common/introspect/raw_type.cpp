@@ -9,6 +9,7 @@
 #include <fastrtps/types/DynamicPubSubType.h>
 #include <openssl/evp.h>
 
+#include "introspect/cdr_check.hpp"
 #include "introspect/type_description.hpp"
 
 namespace softloop::introspect {
@@ -140,11 +141,13 @@ bool RawType::getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* han
   if (!m_isGetKeyDefined || !keyer_) return false;
   auto& bytes = static_cast<RawSample*>(data)->bytes;
   if (keyer_->from_bytes(bytes, *handle, force_md5)) return true;
-  if (bytes.empty()) return false;
+  // only bytes Fast DDS reads to the end: it leaks the element it was reading when they run out
+  if (cdr_fault(keyer_->description, bytes.data(), bytes.size())) return false;
   SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
   std::memcpy(payload.data, bytes.data(), bytes.size());
   payload.length = static_cast<std::uint32_t>(bytes.size());
   std::lock_guard lock(keyer_->mutex);
+  keyer_->data->clear_all_values();  // a reused DynamicData keeps the elements of a longer sequence
   if (!keyer_->pubsub.deserialize(&payload, keyer_->data.get())) return false;
   return keyer_->pubsub.getKey(keyer_->data.get(), handle, force_md5);
 }

@@ -8,6 +8,7 @@
 #include <fastrtps/types/DynamicDataPtr.h>
 #include <fastrtps/types/DynamicPubSubType.h>
 
+#include "introspect/cdr_check.hpp"
 #include "introspect/type_description.hpp"
 
 namespace softloop::introspect {
@@ -36,8 +37,9 @@ SampleDecoder::SampleDecoder(const TypeDescription& type) : type_(type) {
 
 SampleDecoder::~SampleDecoder() = default;
 
-bool SampleDecoder::deserialize(const std::vector<std::uint8_t>& bytes) {
-  if (bytes.size() < 4) return false;  // not even an encapsulation header (and memcpy of an empty vector's null data)
+std::optional<std::string> SampleDecoder::deserialize(const std::vector<std::uint8_t>& bytes) {
+  // Fast DDS leaks an element it was reading when the bytes run out: it only gets bytes it reads to the end.
+  if (auto fault = cdr_fault(type_, bytes.data(), bytes.size())) return fault;
   auto& p = impl_->payload;
   if (p.max_size < bytes.size()) p.reserve(static_cast<std::uint32_t>(bytes.size()));
   std::memcpy(p.data, bytes.data(), bytes.size());
@@ -46,15 +48,15 @@ bool SampleDecoder::deserialize(const std::vector<std::uint8_t>& bytes) {
   // A reused DynamicData keeps the elements of a longer sequence from the previous sample: clear it first.
   impl_->data->clear_all_values();
   try {
-    return impl_->pubsub.deserialize(&p, impl_->data.get());
-  } catch (...) {  // Fast CDR throws NotEnoughMemoryException on truncated data
-    return false;
+    if (impl_->pubsub.deserialize(&p, impl_->data.get())) return std::nullopt;
+  } catch (...) {  // Fast CDR throws on truncated data and on a boolean other than 0 or 1
   }
+  return "Fast DDS cannot deserialize it";
 }
 
 DecodedSample SampleDecoder::decode(const std::vector<std::uint8_t>& bytes) {
-  if (!deserialize(bytes)) {
-    throw std::invalid_argument(std::to_string(bytes.size()) + " bytes are not a sample of " + type_.name());
+  if (const auto fault = deserialize(bytes)) {
+    throw std::invalid_argument(std::to_string(bytes.size()) + " bytes are not a sample of " + type_.name() + ": " + *fault);
   }
   return introspect::decode(type_, *impl_->data);
 }
@@ -123,7 +125,7 @@ bool SampleDecoder::index(const std::vector<std::uint8_t>& bytes, std::string& r
   }
   robot_id.clear();
   sim_time_ns.reset();
-  if (!deserialize(bytes)) return false;
+  if (deserialize(bytes).has_value()) return false;
   if (impl_->robot_id) impl_->data->get_string_value(robot_id, *impl_->robot_id);
   if (impl_->sim_time) {
     std::int64_t v = 0;

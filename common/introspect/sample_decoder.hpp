@@ -23,7 +23,8 @@ class SampleDecoder {
   SampleDecoder(const SampleDecoder&) = delete;
   SampleDecoder& operator=(const SampleDecoder&) = delete;
 
-  // Throws std::invalid_argument when the bytes are not a sample of this type.
+  // Throws std::invalid_argument when the bytes are not a sample of this type, saying where they stop being one
+  // (introspect::cdr_fault).
   DecodedSample decode(const std::vector<std::uint8_t>& bytes);
   // Only the indexing fields (cheaper than decode): false when the bytes do not deserialize.
   bool index(const std::vector<std::uint8_t>& bytes, std::string& robot_id, std::optional<std::int64_t>& sim_time_ns);
@@ -31,7 +32,8 @@ class SampleDecoder {
   const TypeDescription& type() const { return type_; }
 
  private:
-  bool deserialize(const std::vector<std::uint8_t>& bytes);
+  // Nothing when the bytes deserialized into Impl's DynamicData; otherwise why not.
+  std::optional<std::string> deserialize(const std::vector<std::uint8_t>& bytes);
   struct Impl;
   TypeDescription type_;
   std::unique_ptr<Impl> impl_;

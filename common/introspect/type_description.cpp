@@ -123,7 +123,27 @@ std::uint64_t array_elements(const TypeDescription& d) {
   return 0;
 }
 
+namespace {
+
+// Fast DDS 2.9 makes a dimension of 0 into 100 elements (MAX_ELEMENTS_COUNT) and an array without dimensions
+// into none: neither is an IDL array, and array_elements would misjudge both.
+void check_dimensions(const TypeDescription& d, const std::string& root, const std::string& path) {
+  if (d.kind() == "array") {
+    if (d.bounds_size() == 0 || std::find(d.bounds().begin(), d.bounds().end(), 0u) != d.bounds().end()) {
+      throw std::invalid_argument("type " + root + ": " + (path.empty() ? "the type" : path) +
+                                  ": an array needs dimensions, each at least 1");
+    }
+  }
+  if (d.kind() == "array" || d.kind() == "sequence") check_dimensions(d.element(), root, path + "[]");
+  if (d.kind() == "struct") {
+    for (const auto& m : d.members()) check_dimensions(m.type(), root, path.empty() ? m.name() : path + "." + m.name());
+  }
+}
+
+}  // namespace
+
 void check_array_elements(const TypeDescription& d) {
+  check_dimensions(d, d.name(), "");
   const std::uint64_t n = array_elements(d);
   if (n > kMaxArrayElements) {
     throw std::invalid_argument("type " + d.name() + ": " + std::to_string(n) + " elements in fixed-size arrays, at most " +

@@ -23,7 +23,8 @@ eprosima::fastrtps::types::DynamicType_ptr build(const TypeDescription& descript
 // DynamicData creates every element when it is created (1 Mi float64 take about 2 s and 110 MB here).
 inline constexpr std::uint64_t kMaxArrayElements = 1u << 20;
 std::uint64_t array_elements(const TypeDescription& description);
-// Throws std::invalid_argument naming the type when it holds more than kMaxArrayElements array elements.
+// Throws std::invalid_argument naming the type when it holds more than kMaxArrayElements array elements, or an
+// array without dimensions or with a dimension of 0.
 void check_array_elements(const TypeDescription& description);
 // [B] the fewest CDR bytes a value of the type takes (alignment aside; an empty struct: 0).
 std::uint64_t min_serialized_size(const TypeDescription& description);

@@ -2,7 +2,8 @@
 // softloop-record's index and export): byte 0 selects the type (mod 8, cosim::Topic order), the rest is the
 // serialized payload. SampleDecoder::decode either decodes it or throws std::invalid_argument; index (the
 // recorder's fast path, which reads robot_id and the simulation time straight from the CDR prefix) must agree
-// with the full decode whenever both succeed.
+// with the full decode whenever both succeed. Bytes introspect::cdr_fault passes must decode: Fast DDS only sees
+// those (it leaks what it was building when bytes run out).
 
 #include <array>
 #include <cstdint>
@@ -50,6 +51,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   } catch (const std::invalid_argument& e) {
     if (std::string(e.what()).empty()) std::abort();
+    if (std::string(e.what()).find("Fast DDS cannot deserialize it") != std::string::npos) {
+      std::fprintf(stderr, "cdr_fault passed bytes Fast DDS cannot read: %s\n", e.what());
+      std::abort();
+    }
   }
   return 0;
 }

@@ -1,9 +1,11 @@
 // Type descriptions as a recording stores them (JSON in its topics table, introspect::from_json) and the samples
 // decoded with them (softloop-record export, softloop-replay): the input is the JSON, a NUL byte, then a
 // serialized sample. A description is either refused with std::invalid_argument naming the topic, or rebuilt
-// into a DynamicType that prints as IDL, names its CSV columns and decodes (or refuses) the sample.
+// into a DynamicType that prints as IDL, names its CSV columns and decodes (or refuses) the sample; Fast DDS
+// must read every sample introspect::cdr_fault passes on to it.
 
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <vector>
@@ -57,6 +59,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)decoder.decode(sample);
   } catch (const std::invalid_argument& e) {
     if (std::string(e.what()).empty()) std::abort();
+    // Fast DDS only sees bytes introspect::cdr_fault passes: those it must read
+    if (std::string(e.what()).find("Fast DDS cannot deserialize it") != std::string::npos) {
+      std::fprintf(stderr, "cdr_fault passed bytes Fast DDS cannot read: %s\n", e.what());
+      std::abort();
+    }
   }
   return 0;
 }

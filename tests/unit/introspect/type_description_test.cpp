@@ -213,6 +213,27 @@ TEST(TypeDescription, ATypeWithTooManyArrayElementsIsRefused) {
   EXPECT_THROW(SampleDecoder{d}, std::invalid_argument);
 }
 
+// Found by libFuzzer (corpus: regression-array-dimension-0.bin): Fast DDS 2.9 makes an array dimension of 0 into
+// 100 elements, so four of them were 1e8 elements to array_elements' 0, and the sample check read none.
+TEST(TypeDescription, AnArrayWithoutAPositiveDimensionIsRefused) {
+  for (const std::vector<std::uint32_t>& dims : {std::vector<std::uint32_t>{0, 7}, std::vector<std::uint32_t>{}}) {
+    TypeDescription d = discovered("softloop::msg::Setpoint");
+    Member* m = d.add_members();
+    m->set_id(9);
+    m->set_name("grid");
+    m->mutable_type()->set_kind("array");
+    for (const auto b : dims) m->mutable_type()->add_bounds(b);
+    m->mutable_type()->mutable_element()->set_kind("float64");
+    try {
+      build(d);
+      FAIL() << "built an array of " << dims.size() << " dimensions";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("type softloop::msg::Setpoint: grid: an array needs dimensions, each at least 1"),
+                std::string::npos) << e.what();
+    }
+  }
+}
+
 // Found by libFuzzer (corpus: regression-type-name-not-an-identifier.bin): Fast DDS's builder returns a null
 // type, with only a log line, for a struct whose name is not an IDL identifier; the decoder then dereferenced it.
 TEST(TypeDescription, ATypeFastDdsCannotBuildIsRefusedByName) {
