@@ -4,6 +4,11 @@
 //   --lossy: a writer that loses samples on purpose: keep-last 1 history, asynchronous publishing through a flow
 //   controller of one sample per 50 ms, bursts of 5 writes; the samples replaced in its history before they
 //   were sent never reach any reader, so a recorder sees gaps in its sequence numbers.
+//   --keep-all: keep-all history of --depth samples, so a reliable write blocks rather than drops a sample a
+//   reader has not acknowledged (the recorder's load benchmark).
+// The history is allocated whole (allocated_samples = depth): Fast DDS 2.9 grows each matched reader's list of
+// changes one element at a time past the allocation, copying it every time (perf: a third of the publisher's
+// time at a depth of 30 000, and 10 kHz was out of reach).
 // Prints "published N" on stdout when done; SIGINT/SIGTERM stop it cleanly.
 #include <algorithm>
 #include <atomic>
@@ -41,7 +46,7 @@ int main(int argc, char** argv) {
   double rate = 100.0, wait_s = 1.0, linger_s = 1.0;
   long count = 100;
   int depth = 1000;
-  bool lossy = false, no_cyclone = false;
+  bool lossy = false, no_cyclone = false, keep_all = false;
   cli.add_option("--domain", domain)->check(CLI::Range(0, 232));
   cli.add_option("--topic", topic_name);
   cli.add_option("--sensor", sensor);
@@ -49,7 +54,8 @@ int main(int argc, char** argv) {
   cli.add_option("--count", count, "samples to publish (0: until SIGINT)");
   cli.add_option("--reliability", reliability)->check(CLI::IsMember({"reliable", "best_effort"}));
   cli.add_option("--durability", durability)->check(CLI::IsMember({"volatile", "transient_local"}));
-  cli.add_option("--depth", depth, "keep-last depth");
+  cli.add_option("--depth", depth, "keep-last depth (keep-all: the most samples held)")->check(CLI::Range(1, 10'000'000));
+  cli.add_flag("--keep-all", keep_all, "keep-all history: a reliable write waits for acknowledgements, never drops");
   cli.add_option("--wait", wait_s, "[s] wait for a matched reader (at most) before publishing");
   cli.add_option("--linger", linger_s, "[s] stay after the last sample (acknowledgements, late joiners)");
   cli.add_flag("--lossy", lossy, "lose samples on purpose (see the file comment)");
@@ -82,12 +88,13 @@ int main(int argc, char** argv) {
   fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
   wq.reliability().kind = reliability == "reliable" ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   wq.durability().kind = durability == "volatile" ? fdds::VOLATILE_DURABILITY_QOS : fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  wq.history().kind = keep_all && !lossy ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
   wq.history().depth = lossy ? 1 : depth;
   wq.resource_limits().max_instances = 1;  // one sensor per publisher
   wq.resource_limits().max_samples = lossy ? 1 : depth;
   wq.resource_limits().max_samples_per_instance = lossy ? 1 : depth;
-  wq.resource_limits().allocated_samples = std::min(depth, 1000);
+  wq.resource_limits().allocated_samples = lossy ? 1 : depth;
+  wq.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(10, 0);  // keep-all: a write waits at most 10 s
   wq.data_sharing().off();
   wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
   if (lossy) {
@@ -109,7 +116,7 @@ int main(int argc, char** argv) {
   r.sensor(sensor);
   const auto t0 = std::chrono::steady_clock::now();
   const auto period = std::chrono::duration<double>(1.0 / rate);
-  long i = 0;
+  long i = 0, failed = 0;
   for (; !g_stop && (count == 0 || i < count); ++i) {
     if (!lossy || i % 5 == 0) {
       std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * (lossy ? i / 5 : i)));
@@ -125,14 +132,18 @@ int main(int argc, char** argv) {
     if (h.size() > 8) h.erase(h.begin());
     r.ok(i % 2 == 0);
     r.label("reading " + std::to_string(i) + ", with a comma and \"quotes\"");
-    writer->write(&r);
+    if (!writer->write(&r)) ++failed;
   }
-  std::printf("published %ld\n", i);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("published %ld\n", i - failed);
+  std::fprintf(stderr, "probe_publisher: %ld samples in %.3f s (%.1f Hz)\n", i - failed, elapsed,
+               elapsed > 0 ? static_cast<double>(i - failed) / elapsed : 0.0);
   std::fflush(stdout);
   const auto linger_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(linger_s);
   if (reliability == "reliable") writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(linger_s));
   while (!g_stop && std::chrono::steady_clock::now() < linger_end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   p->delete_contained_entities();
   factory->delete_participant(p);
-  return 0;
+  if (failed > 0) std::fprintf(stderr, "probe_publisher: %ld writes failed (keep-all: not acknowledged within 10 s)\n", failed);
+  return failed > 0 ? 1 : 0;
 }
