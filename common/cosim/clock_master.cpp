@@ -277,10 +277,13 @@ std::optional<RunResult> ClockMaster::await_step(const Clock& clock, const std::
   const std::uint64_t k = clock.step;
   const auto t0 = steady_clock::now();
   std::vector<std::string> no_ack;
-  std::optional<std::string> failure;
+  std::optional<std::string> failure, refusal;
   std::uint64_t required = 0;
   std::uint64_t received = 0;
   const auto step_complete = [&] {
+    // an older physics for this robot whose Status came only after the roster: its participants ack it, not us
+    refusal = inbox_.peers.refusal();
+    if (refusal) return true;
     failure = roster_failure();
     if (failure) return true;
     no_ack = missing_acks(clock, inbox_.acks);
@@ -303,6 +306,7 @@ std::optional<RunResult> ClockMaster::await_step(const Clock& clock, const std::
     }
     case WaitEnd::ready: break;
   }
+  if (refusal) return refuse(*refusal);
   if (failure) return fail("stopping because " + *failure);
   {
     std::lock_guard lock(inbox_.mutex);

@@ -226,8 +226,10 @@ def case_gap_detection():
         seqs = [r[0] for r in con.execute("SELECT sequence_number FROM messages ORDER BY id")]
         gaps = con.execute("SELECT first_missing, last_missing FROM gaps ORDER BY id").fetchall()
         check(int(s["gaps"]) > 0 and int(s["lost"]) > 0, "the lossy writer's losses are detected: %s" % s)
-        check(seqs == list(range(5, 51, 5)) and s["gaps"] == "9" and s["lost"] == "36",
-              "exactly the last sample of each burst arrives (5, 10, ... 50): %s" % seqs)
+        # The last sample of each burst arrives; a burst's first one can too, when the asynchronous sender takes it
+        # before the second write replaces it (2 runs of 9 here); no other sample can.
+        check(set(range(5, 51, 5)) <= set(seqs) and all(q % 5 in (0, 1) for q in seqs) and int(s["gaps"]) >= 9,
+              "the last sample of each burst arrives (5, 10, ... 50), otherwise at most its first: %s" % seqs)
         check(len(gaps) == int(s["gaps"]), "every gap is stored")
         # the stored gaps are exactly the holes in the received sequence numbers
         holes = [(a + 1, b - 1) for a, b in zip(seqs, seqs[1:]) if b > a + 1]

@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
   wq.resource_limits().max_instances = 1;  // one sensor per publisher
   wq.resource_limits().max_samples = lossy ? 1 : depth;
   wq.resource_limits().max_samples_per_instance = lossy ? 1 : depth;
-  wq.resource_limits().allocated_samples = lossy ? 1 : depth;
+  wq.resource_limits().allocated_samples = lossy ? std::min(depth, 1000) : depth;  // lossy: room to replace a change in flight
   wq.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(10, 0);  // keep-all: a write waits at most 10 s
   wq.data_sharing().off();
   wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
