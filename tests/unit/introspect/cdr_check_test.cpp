@@ -186,20 +186,24 @@ TEST(CdrCheck, NamesTheMemberWhereTheBytesStop) {
   }
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+// (declared here: GCC does not ship sanitizer/allocator_interface.h; libasan exports it)
+extern "C" std::size_t __sanitizer_get_current_allocated_bytes();
+long heap_in_use() { return static_cast<long>(__sanitizer_get_current_allocated_bytes()); }
+#else
+long heap_in_use() { return static_cast<long>(mallinfo2().uordblks); }  // glibc: bytes in allocated chunks
+#endif
+
 // Before the check, each of these decodes leaked the RosterEntry Fast DDS was reading: 3.6 MB after 1000 samples.
 TEST(CdrCheck, TruncatedSamplesOfASequenceOfStructsLeakNothing) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "glibc's mallinfo2 does not see AddressSanitizer's heap";
-#endif
   auto clock = clock_with_roster();
   auto bytes = serialized<msg::ClockPubSubType>(clock);
   bytes.resize(bytes.size() - 16);
   SampleDecoder decoder(discovered("softloop::msg::Clock"));
-  auto in_use = [] { return static_cast<long>(mallinfo2().uordblks); };
   EXPECT_THROW(decoder.decode(bytes), std::invalid_argument);  // first use: lazily built state
-  const long before = in_use();
+  const long before = heap_in_use();
   for (int i = 0; i < 1000; ++i) EXPECT_THROW(decoder.decode(bytes), std::invalid_argument);
-  EXPECT_LT(in_use() - before, 64 * 1024) << "bytes still allocated after 1000 truncated samples";
+  EXPECT_LT(heap_in_use() - before, 64 * 1024) << "bytes still allocated after 1000 truncated samples";
 }
 
 }  // namespace
