@@ -6,9 +6,9 @@
 //   were sent never reach any reader, so a recorder sees gaps in its sequence numbers.
 //   --keep-all: keep-all history of --depth samples, so a reliable write blocks rather than drops a sample a
 //   reader has not acknowledged (the recorder's load benchmark).
-// The history is allocated whole (allocated_samples = depth): Fast DDS 2.9 grows each matched reader's list of
-// changes one element at a time past the allocation, copying it every time (perf: a third of the publisher's
-// time at a depth of 30 000, and 10 kHz was out of reach).
+// A history that loses nothing is allocated whole (allocated_samples = depth): Fast DDS 2.9 grows each matched
+// reader's list of changes one element at a time past the allocation, copying it every time (perf: a third of
+// the publisher's time at a depth of 30 000, and 10 kHz was out of reach).
 // Prints "published N" on stdout when done; SIGINT/SIGTERM stop it cleanly.
 #include <algorithm>
 #include <atomic>
@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
   wq.resource_limits().max_instances = 1;  // one sensor per publisher
   wq.resource_limits().max_samples = lossy ? 1 : depth;
   wq.resource_limits().max_samples_per_instance = lossy ? 1 : depth;
-  wq.resource_limits().allocated_samples = lossy ? std::min(depth, 1000) : depth;  // lossy: room to replace a change in flight
+  wq.resource_limits().allocated_samples = lossy ? std::min(depth, 1000) : depth;
   wq.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(10, 0);  // keep-all: a write waits at most 10 s
   wq.data_sharing().off();
   wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
