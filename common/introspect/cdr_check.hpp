@@ -3,9 +3,9 @@
 // without Fast DDS. Its DynamicData::deserialize throws when the bytes run out, or when a boolean is neither 0
 // nor 1, and a sequence or array element it was reading at that moment is leaked: created by DynamicDataFactory,
 // never handed to its parent, still registered with the factory (so LeakSanitizer never reports it). Every
-// truncated sample of a type with sequences or arrays cost softloop-topic echo, softloop-record export or
-// softloop-replay memory, and the factory's growing registry slowed every later decode. Bytes are handed to
-// Fast DDS only once this check has passed.
+// truncated sample of a type with sequences or arrays cost softloop-topic and softloop-record (recording and
+// export) memory, and the factory's growing registry slowed every later decode. Bytes are handed to Fast DDS only
+// once this check has passed.
 //
 // The walk mirrors Fast CDR 1.0.26 and Fast DDS 2.9.1 exactly (tests/unit/introspect/cdr_check_test.cpp compares
 // them on truncated and mutated samples of every softloop type):

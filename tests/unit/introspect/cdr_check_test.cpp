@@ -4,39 +4,30 @@
 #include "introspect/cdr_check.hpp"
 
 #include <malloc.h>
-#include <algorithm>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 
 #include <dds/softloop.h>
 #include <dds/softloopPubSubTypes.h>
 #include <fastrtps/types/DynamicDataFactory.h>
 #include <fastrtps/types/DynamicDataPtr.h>
 #include <fastrtps/types/DynamicPubSubType.h>
-#include <fastrtps/types/TypeObjectFactory.h>
 #include <gtest/gtest.h>
 
 #include "../serialized.hpp"
+#include "discovered.hpp"
 
 #include "introspect/sample_decoder.hpp"
 #include "introspect/type_description.hpp"
-
-void registersoftloopTypes();
 
 namespace softloop::introspect {
 namespace {
 
 namespace t = eprosima::fastrtps::types;
+using softloop::test_support::discovered;
 using softloop::test_support::serialized;
-
-TypeDescription discovered(const std::string& name) {
-  static const bool once = (registersoftloopTypes(), true);
-  (void)once;
-  auto* f = t::TypeObjectFactory::get_instance();
-  const t::TypeIdentifier* id = f->get_type_identifier_trying_complete(name);
-  return describe(f->build_dynamic_type(name, id, f->get_type_object(id)));
-}
 
 // Fast DDS's verdict, into a fresh DynamicData.
 bool fast_dds_reads(const t::DynamicType_ptr& type, const std::vector<std::uint8_t>& bytes) {

@@ -8,33 +8,29 @@
 
 #include <dds/softloop.h>
 #include <dds/softloopPubSubTypes.h>
-#include <fastrtps/types/TypeObjectFactory.h>
 #include <gtest/gtest.h>
 
 #include "../serialized.hpp"
+#include "discovered.hpp"
 
 #include "introspect/raw_type.hpp"
 #include "introspect/sample_decoder.hpp"
 
-// From the generated <dds/softloopTypeObject.h>, which is not included: it says `using namespace
-// eprosima::fastrtps::types`, whose operator== templates make Protobuf's headers ambiguous.
-void registersoftloopTypes();
-
 namespace softloop::introspect {
 namespace {
 
-namespace t = eprosima::fastrtps::types;
-
-TypeDescription discovered(const std::string& name) {
-  static const bool once = (registersoftloopTypes(), true);
-  (void)once;
-  auto* f = t::TypeObjectFactory::get_instance();
-  const t::TypeIdentifier* id = f->get_type_identifier_trying_complete(name);
-  const t::TypeObject* obj = f->get_type_object(id);
-  return describe(f->build_dynamic_type(name, id, obj));
-}
-
+using softloop::test_support::discovered;
 using softloop::test_support::serialized;
+
+// What build() says when it refuses the description ("" when it builds it).
+std::string build_error(const TypeDescription& d) {
+  try {
+    build(d);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
 
 std::string field(const DecodedSample& s, const std::string& name) {
   for (const auto& f : s.fields) {
@@ -203,13 +199,9 @@ TEST(TypeDescription, ATypeWithTooManyArrayElementsIsRefused) {
   big->mutable_type()->add_bounds(1u << 15);
   big->mutable_type()->mutable_element()->set_kind("octet");
   EXPECT_EQ(array_elements(d), 3u + (1u << 30));
-  try {
-    build(d);
-    FAIL() << "built a type of 2^30 array elements";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("type softloop::msg::Setpoint: 1073741827 elements in fixed-size arrays, at most 1048576"),
-              std::string::npos) << e.what();
-  }
+  const std::string refused = build_error(d);
+  EXPECT_NE(refused.find("type softloop::msg::Setpoint: 1073741827 elements in fixed-size arrays, at most 1048576"),
+            std::string::npos) << "built, or: " << refused;
   EXPECT_THROW(SampleDecoder{d}, std::invalid_argument);
 }
 
@@ -224,13 +216,9 @@ TEST(TypeDescription, AnArrayWithoutAPositiveDimensionIsRefused) {
     m->mutable_type()->set_kind("array");
     for (const auto b : dims) m->mutable_type()->add_bounds(b);
     m->mutable_type()->mutable_element()->set_kind("float64");
-    try {
-      build(d);
-      FAIL() << "built an array of " << dims.size() << " dimensions";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("type softloop::msg::Setpoint: grid: an array needs dimensions, each at least 1"),
-                std::string::npos) << e.what();
-    }
+    const std::string refused = build_error(d);
+    EXPECT_NE(refused.find("type softloop::msg::Setpoint: grid: an array needs dimensions, each at least 1"),
+              std::string::npos) << "built, or: " << refused;
   }
 }
 
@@ -239,13 +227,9 @@ TEST(TypeDescription, AnArrayWithoutAPositiveDimensionIsRefused) {
 TEST(TypeDescription, ATypeFastDdsCannotBuildIsRefusedByName) {
   TypeDescription d = discovered("softloop::msg::StepAck");
   d.set_name("so$tloop::msg::StepAck");
-  try {
-    build(d);
-    FAIL() << "built a type named " << d.name();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("type so$tloop::msg::StepAck (struct): Fast DDS cannot build it"), std::string::npos)
-        << e.what();
-  }
+  const std::string refused = build_error(d);
+  EXPECT_NE(refused.find("type so$tloop::msg::StepAck (struct): Fast DDS cannot build it"), std::string::npos)
+      << "built, or: " << refused;
   EXPECT_THROW(SampleDecoder{d}, std::invalid_argument);
 }
 
@@ -259,13 +243,9 @@ TEST(TypeDescription, ASequenceOfElementsThatSerializeToNoBytesIsRefused) {
       R"("bounds":[7],"element":{"kind":"struct"}}}]}}}]})",
       "test");
   EXPECT_EQ(min_serialized_size(d.members(0).type().element()), 0u);
-  try {
-    build(d);
-    FAIL() << "built a sequence of empty structs";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("type Clock: ror: a sequence of elements that serialize to no bytes"),
-              std::string::npos) << e.what();
-  }
+  const std::string refused = build_error(d);
+  EXPECT_NE(refused.find("type Clock: ror: a sequence of elements that serialize to no bytes"), std::string::npos)
+      << "built, or: " << refused;
   EXPECT_THROW(SampleDecoder{d}, std::invalid_argument);
   // every softloop type can be decoded: each sequence element takes at least one byte
   for (const char* name : {"softloop::msg::Status", "softloop::msg::RobotState", "softloop::msg::PoseMeasurement"}) {
