@@ -146,7 +146,7 @@ void ClockMaster::apply_commands(Plant& plant, SimTime t) {
     std::lock_guard lock(inbox_.mutex);
     auto& q = inbox_.data[static_cast<std::size_t>(DataTopic::tendon_command)];
     for (auto it = q.begin(); it != q.end();) {
-      auto& c = std::get<TendonCommand>(*it);
+      auto& c = std::get<TendonCommand>(it->message);
       if (c.sim_time_ns <= t) {
         commands.push_back(std::move(c));
         it = q.erase(it);

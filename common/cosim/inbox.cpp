@@ -43,8 +43,7 @@ void Inbox::receive(Message&& m) {
       }
       default: {
         const auto x = static_cast<std::size_t>(topic);
-        ++received[x];
-        data[x].push_back(std::move(m));
+        data[x].push_back({received[x]++, std::move(m)});
       }
     }
     wake = !awaited || awaited();

@@ -21,6 +21,12 @@
 
 namespace softloop::cosim {
 
+// A data sample as received: `n` is its place in the arrival order of its topic (0, 1, ...).
+struct Received {
+  std::uint64_t n = 0;
+  Message message;
+};
+
 class Inbox {
  public:
   explicit Inbox(std::string robot_id) : robot_id_(std::move(robot_id)) {}
@@ -34,7 +40,7 @@ class Inbox {
   std::mutex mutex;
   std::condition_variable arrived;
   // everything below is guarded by `mutex`
-  std::array<std::deque<Message>, kDataTopicCount> data;  // received, not yet taken
+  std::array<std::deque<Received>, kDataTopicCount> data;  // received, not yet taken, in arrival order
   TopicCounts received{};                                  // [-] cumulative, per data topic
   std::optional<Clock> clock;                              // the newest Clock
   AckTable acks;                                           // the newest StepAck per participant

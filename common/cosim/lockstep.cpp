@@ -11,17 +11,28 @@ bool has_ack(const AckTable& acks, const std::string& name, std::uint64_t step) 
 }
 }  // namespace
 
-bool is_upstream(const RosterEntry& q, std::int16_t stage, TopicMask inputs, TopicMask outputs) {
-  return q.stage < stage && ((q.outputs & inputs) != 0 || (q.inputs & outputs) != 0);
+TopicMask shared_outputs(const std::vector<RosterEntry>& roster) {
+  TopicMask once = 0;
+  TopicMask twice = 0;
+  for (const RosterEntry& q : roster) {
+    twice |= once & q.outputs;
+    once |= q.outputs;
+  }
+  return twice;
+}
+
+bool is_upstream(const RosterEntry& q, std::int16_t stage, TopicMask inputs, TopicMask outputs, TopicMask shared) {
+  return q.stage < stage && ((q.outputs & inputs) != 0 || (q.inputs & outputs & shared) != 0);
 }
 
 TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs,
                                   TopicMask outputs) {
   TopicCounts required{};
   required[static_cast<std::size_t>(DataTopic::robot_state)] = clock.state_count;
+  const TopicMask shared = shared_outputs(clock.roster);
   for (const RosterEntry& q : clock.roster) {
     const TopicCounts* c = &q.counts;
-    if (is_upstream(q, stage, inputs, outputs)) {
+    if (is_upstream(q, stage, inputs, outputs, shared)) {
       const auto it = acks.find(q.name);
       if (it != acks.end() && it->second.step == clock.step) c = &it->second.counts;
     }
@@ -33,8 +44,9 @@ TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16
 std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs,
                                   TopicMask outputs) {
   std::vector<std::string> missing;
+  const TopicMask shared = shared_outputs(clock.roster);
   for (const RosterEntry& q : clock.roster) {
-    if (is_upstream(q, stage, inputs, outputs) && !has_ack(acks, q.name, clock.step)) missing.push_back(q.name);
+    if (is_upstream(q, stage, inputs, outputs, shared) && !has_ack(acks, q.name, clock.step)) missing.push_back(q.name);
   }
   return missing;
 }
@@ -68,9 +80,12 @@ TopicCounts acked_counts(const std::vector<RosterEntry>& roster, const AckTable&
 int critical_path_hops(const std::vector<RosterEntry>& roster) {
   std::vector<int> depth(roster.size(), 1);  // roster is sorted by stage: upstream entries come first
   int deepest = 0;
+  const TopicMask shared = shared_outputs(roster);
   for (std::size_t p = 0; p < roster.size(); ++p) {
     for (std::size_t q = 0; q < p; ++q) {
-      if (is_upstream(roster[q], roster[p].stage, roster[p].inputs, roster[p].outputs)) depth[p] = std::max(depth[p], depth[q] + 1);
+      if (is_upstream(roster[q], roster[p].stage, roster[p].inputs, roster[p].outputs, shared)) {
+        depth[p] = std::max(depth[p], depth[q] + 1);
+      }
     }
     deepest = std::max(deepest, depth[p]);
   }

@@ -8,15 +8,18 @@
 //     sample counts per data topic as of the end of step k-1.
 //  2. A participant p of stage s, on Clock(k): waits for StepAck(k) from its upstream, every roster participant
 //     q of a stage below s that publishes one of p's inputs (q's step-k output is p's input) or subscribes to one
-//     of p's outputs (p's step-k output must not reach q before q has acted on step k); p acts in parallel with
+//     of p's outputs that another roster participant publishes too (p's step-k output must not reach q before q
+//     has acted on step k: q could not tell it from the other writer's step k-1 output); p acts in parallel with
 //     the other lower stages, which can neither change nor see what p does in step k. It then waits until it
 //     has received, per subscribed data topic X,
 //         required[X] = clock.state_count (X = RobotState) + sum over roster q of c_q[X],
 //         c_q = StepAck_q(k).counts     if q is upstream of p (q acted before us in step k),
 //         c_q = clock.roster[q].counts  otherwise         (q's output up to step k-1).
 //     DDS orders samples only per writer; counting makes the inputs of every step exactly the same set in
-//     every run, whatever the arrival order. It then acts on every input stamped <= t_k, publishes its
-//     outputs stamped <= t_k, and publishes StepAck(k, its cumulative counts).
+//     every run, whatever the arrival order. It then acts on every input stamped <= t_k among the first
+//     required[X] samples received of each topic X (a later sample is output of a step p must not see yet, which
+//     a topic's only writer may already have sent), publishes its outputs stamped <= t_k, and publishes
+//     StepAck(k, its cumulative counts).
 //  3. physics waits for StepAck(k) from the whole roster and for sum_q StepAck_q(k).counts[TendonCommand]
 //     commands, applies the latest valid command stamped <= t_k, integrates [t_k, t_{k+1}], publishes the
 //     RobotStates due in (t_k, t_{k+1}], then Clock(k+1) with the roster counts of StepAck(k).
@@ -39,9 +42,12 @@ namespace softloop::cosim {
 // The newest StepAck per participant name.
 using AckTable = std::map<std::string, StepAck>;
 
+// The data topics that more than one roster participant publishes.
+TopicMask shared_outputs(const std::vector<RosterEntry>& roster);
+
 // True if q acts before a participant of this stage, inputs and outputs within a step (q is upstream of it:
-// rule 2).
-bool is_upstream(const RosterEntry& q, std::int16_t stage, TopicMask inputs, TopicMask outputs);
+// rule 2); `shared` = shared_outputs(roster).
+bool is_upstream(const RosterEntry& q, std::int16_t stage, TopicMask inputs, TopicMask outputs, TopicMask shared);
 
 // Counts a participant of stage `stage` must have received at step clock.step before acting (rule 2).
 // Upstream participants without StepAck(k) yet count with their roster counts; call missing_acks() first.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <tuple>
 
@@ -28,11 +29,12 @@ SimTime stamp_of(const Message& m) {
   }
 }
 
+// Takes the samples stamped <= t among the first `counted` received.
 template <class T>
-void take_stamped(std::deque<Message>& queue, SimTime t, std::vector<T>& out) {
-  for (auto it = queue.begin(); it != queue.end();) {
-    if (stamp_of(*it) <= t) {
-      out.push_back(std::move(std::get<T>(*it)));
+void take_stamped(std::deque<Received>& queue, SimTime t, std::uint64_t counted, std::vector<T>& out) {
+  for (auto it = queue.begin(); it != queue.end() && it->n < counted;) {
+    if (stamp_of(it->message) <= t) {
+      out.push_back(std::move(std::get<T>(it->message)));
       it = queue.erase(it);
     } else {
       ++it;
@@ -115,9 +117,12 @@ LockstepParticipant::LockstepParticipant(std::unique_ptr<Transport> transport, P
   transport_->advertise(Topic::status);
   transport_->advertise(Topic::step_ack);
   for (const DataTopic t : options_.outputs) transport_->advertise(static_cast<Topic>(t));
-  // StepAcks matter only to a participant that can have an upstream (it publishes, or reads what others publish)
+  // StepAcks matter only to a participant that can have an upstream: a lower stage exists (stage > 0), and it
+  // publishes or reads what others publish
   std::vector<Topic> subs{Topic::clock, Topic::status};
-  if ((inputs_ & ~mask_of(DataTopic::robot_state)) != 0 || outputs_ != 0) subs.push_back(Topic::step_ack);
+  if (options_.stage > 0 && ((inputs_ & ~mask_of(DataTopic::robot_state)) != 0 || outputs_ != 0)) {
+    subs.push_back(Topic::step_ack);
+  }
   for (const DataTopic t : options_.inputs) subs.push_back(static_cast<Topic>(t));
   inbox_.attach(*transport_, subs);
 }
@@ -233,12 +238,17 @@ StepInputs LockstepParticipant::take_inputs(const Clock& clock, SimTime due_time
   in.lockstep = clock.lockstep;
   {
     std::lock_guard lock(inbox_.mutex);
-    auto& d = inbox_.data;
-    take_stamped(d[static_cast<std::size_t>(DataTopic::robot_state)], in.t, in.robot_states);
-    take_stamped(d[static_cast<std::size_t>(DataTopic::pose_measurement)], in.t, in.poses);
-    take_stamped(d[static_cast<std::size_t>(DataTopic::tendon_command)], in.t, in.commands);
-    take_stamped(d[static_cast<std::size_t>(DataTopic::setpoint)], in.t, in.setpoints);
-    take_stamped(d[static_cast<std::size_t>(DataTopic::model_update)], in.t, in.model_updates);
+    // lockstep: only what this step counts (rule 2); real time: everything received
+    const auto take = [&](DataTopic x, auto& out) {
+      const auto i = static_cast<std::size_t>(x);
+      const std::uint64_t counted = clock.lockstep ? required_[i] : std::numeric_limits<std::uint64_t>::max();
+      take_stamped(inbox_.data[i], in.t, counted, out);
+    };
+    take(DataTopic::robot_state, in.robot_states);
+    take(DataTopic::pose_measurement, in.poses);
+    take(DataTopic::tendon_command, in.commands);
+    take(DataTopic::setpoint, in.setpoints);
+    take(DataTopic::model_update, in.model_updates);
   }
   std::ranges::sort(in.robot_states, {}, [](const RobotState& s) { return std::tie(s.sim_time_ns, s.seq); });
   std::ranges::sort(in.poses, {}, [](const PoseMeasurement& p) { return std::tie(p.delivery_time_ns, p.seq); });
@@ -357,6 +367,7 @@ std::optional<RunResult> LockstepParticipant::await_inputs(const Clock& clock,
     case WaitEnd::ready: break;
   }
   if (failure) return end_because(*failure);
+  required_ = required;
   return std::nullopt;
 }
 

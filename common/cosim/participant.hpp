@@ -177,6 +177,7 @@ class LockstepParticipant {
   HealthCounters health_;
   SimTime last_time_ = 0;
   std::optional<Clock> roster_clock_;  // the newest Clock acted on (roster for failure detection)
+  TopicCounts required_{};             // lockstep: [-] how many samples of each topic this step counts (rule 2)
   // the run in progress
   ParticipantState state_ = ParticipantState::joining;
   std::optional<RateGrid> grid_;  // own rate, if any

@@ -4,8 +4,8 @@
 //     QoS; the reply sent by the child's stepping thread after waiting on its Inbox, as every lockstep hop is):
 //     one-way latency = round trip / 2, p50 over --pings round trips.
 //  2. Lockstep: the demo's tracking process set as separate processes (children of this one) over the same
-//     transport: planner (Setpoint), sensing (RobotState -> PoseMeasurement), controller (PoseMeasurement,
-//     Setpoint -> TendonCommand), with the physics (ClockMaster) here on a plant that costs nothing, for
+//     transport: planner (RobotState, PoseMeasurement -> Setpoint, as the demo's planner reads both), sensing
+//     (RobotState -> PoseMeasurement), controller (PoseMeasurement, Setpoint -> TendonCommand), with the physics (ClockMaster) here on a plant that costs nothing, for
 //     --steps macro steps of 10 ms. Overhead per step = (wall - plant) / steps.
 //  3. Ratio = overhead per step / (hops per step x one-way latency), where hops per step is the length of the
 //     longest chain of messages a macro step waits for (cosim::critical_path_hops).
@@ -83,6 +83,7 @@ int run_participant(const Options& o) {
   p.name = o.role;
   if (o.role == "planner") {
     p.stage = 0;
+    p.inputs = {cosim::DataTopic::robot_state, cosim::DataTopic::pose_measurement};
     p.outputs = {cosim::DataTopic::setpoint};
   } else if (o.role == "sensing") {
     p.stage = 1;

@@ -396,8 +396,8 @@ class SlowClock final : public Transport {
   std::chrono::milliseconds delay_;
 };
 
-// A lower stage that reads a higher stage's output sees, at step k, only what was published before step k:
-// the higher stage waits for it (cosim/lockstep.hpp, rule 2), however late the lower stage gets the Clock.
+// A lower stage that reads a higher stage's output sees, at step k, only what was published before step k: it
+// takes only the samples the step counts (cosim/lockstep.hpp, rule 2), however late it gets the Clock.
 TEST(LockstepRunStages, ALowerStageReaderNeverSeesTheOutputOfTheStepItIsActingOn) {
   InMemoryBus bus;
   auto sensor_transport = bus.connect("sensor");  // subscribed first: gets each Clock before the planner
@@ -449,6 +449,66 @@ TEST(LockstepRunStages, ALowerStageReaderNeverSeesTheOutputOfTheStepItIsActingOn
     // exactly the sensor's pose of step k-1
     ASSERT_EQ(seen[k].size(), 1u) << "step " << k;
     EXPECT_EQ(seen[k][0], step_times[k - 1]) << "step " << k;
+  }
+}
+
+// The same for a reader of the same stage (the controller reading the trainer's ModelUpdates): at step k it sees
+// exactly the writer's output up to step k-1, though the writer may act on step k before the reader gets the
+// Clock (samples delivered in a random order across publishers, 8 seeds).
+TEST(LockstepRunStages, ASameStageReaderSeesTheOutputOfTheStepBefore) {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    InMemoryBus bus(seed);
+    auto writer_transport = bus.connect("writer");
+    auto reader_transport = bus.connect("reader");
+    MasterOptions mo;
+    mo.participants = {"writer", "reader"};
+    mo.duration_ns = 300'000'000;
+    testing::LagPlant plant;
+    std::vector<std::vector<SimTime>> seen;  // per reader step: times of the setpoints it received
+    std::vector<SimTime> step_times;
+    std::thread reader([&] {
+      ParticipantOptions o;
+      o.name = "reader";
+      o.stage = 2;
+      o.inputs = {DataTopic::setpoint};
+      LockstepParticipant p(std::move(reader_transport), o);
+      const RunResult r = p.run(
+          [&](const StepInputs& in, StepOutputs&) {
+            step_times.push_back(in.t);
+            seen.emplace_back();
+            for (const auto& m : in.setpoints) seen.back().push_back(m.sim_time_ns);
+          },
+          nullptr);
+      EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
+    });
+    std::thread writer([&] {
+      ParticipantOptions o;
+      o.name = "writer";
+      o.stage = 2;
+      o.outputs = {DataTopic::setpoint};
+      LockstepParticipant p(std::move(writer_transport), o);
+      const RunResult r = p.run(
+          [&](const StepInputs& in, StepOutputs& out) {
+            Setpoint s;
+            s.sim_time_ns = in.t;
+            out.publish(s);
+          },
+          nullptr);
+      EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
+    });
+    {
+      ClockMaster master(bus.connect("physics"), mo);
+      const RunResult r = master.run(plant, nullptr);
+      EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
+    }
+    reader.join();
+    writer.join();
+    ASSERT_EQ(step_times.size(), 30u) << "seed " << seed;
+    EXPECT_TRUE(seen[0].empty()) << "seed " << seed;
+    for (std::size_t k = 1; k < seen.size(); ++k) {
+      ASSERT_EQ(seen[k].size(), 1u) << "seed " << seed << ", step " << k;
+      EXPECT_EQ(seen[k][0], step_times[k - 1]) << "seed " << seed << ", step " << k;
+    }
   }
 }
 

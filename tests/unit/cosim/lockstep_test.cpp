@@ -58,21 +58,39 @@ TEST(Lockstep, ALowerStageThatPublishesNoneOfTheInputsIsNotWaitedFor) {
   AckTable acks;
   EXPECT_TRUE(missing_acks(c, acks, 1, kStateIn, kPoseOut).empty());  // sensing acts in parallel with the planner
   EXPECT_EQ(missing_acks(c, acks, 2, kControllerIn, kCommandOut), (std::vector<std::string>{"planner", "sensing"}));
-  EXPECT_FALSE(is_upstream(c.roster[0], 1, kStateIn, kPoseOut));
-  EXPECT_TRUE(is_upstream(c.roster[0], 2, kControllerIn, kCommandOut));
-  EXPECT_FALSE(is_upstream(c.roster[2], 2, kControllerIn, kCommandOut));  // the same stage is never upstream
+  const TopicMask shared = shared_outputs(c.roster);
+  EXPECT_FALSE(is_upstream(c.roster[0], 1, kStateIn, kPoseOut, shared));
+  EXPECT_TRUE(is_upstream(c.roster[0], 2, kControllerIn, kCommandOut, shared));
+  EXPECT_FALSE(is_upstream(c.roster[2], 2, kControllerIn, kCommandOut, shared));  // the same stage is never upstream
   EXPECT_EQ(missing_acks(c, acks), (std::vector<std::string>{"planner", "sensing", "controller", "trainer"}));
 }
 
-TEST(Lockstep, ALowerStageThatReadsTheOutputsActsFirst) {
-  // the demo's planner reads poses: sensing's pose of step k must not reach it before it acted on step k
+TEST(Lockstep, ALowerStageThatReadsAnOutputOfItsOnlyWriterActsBesideIt) {
+  // the demo's planner reads poses: it counts sensing's poses up to step k-1 and takes no more (rule 2), so
+  // sensing's pose of step k may reach it early; sensing need not wait
   Clock c = clock_at(5);
   c.roster.insert(c.roster.begin(), RosterEntry{"planner", 0, kStateIn | kPoseOut, mask_of(DataTopic::setpoint), {}});
   AckTable acks;
-  EXPECT_TRUE(is_upstream(c.roster[0], 1, kStateIn, kPoseOut));
+  const TopicMask shared = shared_outputs(c.roster);
+  EXPECT_EQ(shared, 0);
+  EXPECT_FALSE(is_upstream(c.roster[0], 1, kStateIn, kPoseOut, shared));
+  EXPECT_TRUE(missing_acks(c, acks, 1, kStateIn, kPoseOut).empty());
+  EXPECT_EQ(critical_path_hops(c.roster), 3);  // Clock -> sensing -> controller -> physics; the planner beside
+  EXPECT_EQ(required_counts(c, acks, 0, kStateIn | kPoseOut, mask_of(DataTopic::setpoint))[kPose], 10u);
+}
+
+TEST(Lockstep, ALowerStageThatReadsAnOutputOfTwoWritersActsFirst) {
+  // with a second writer of poses, the planner could not tell sensing's pose of step k from the other's of k-1
+  Clock c = clock_at(5);
+  c.roster.insert(c.roster.begin(), RosterEntry{"planner", 0, kStateIn | kPoseOut, mask_of(DataTopic::setpoint), {}});
+  c.roster.push_back(RosterEntry{"replayer", 3, 0, kPoseOut, {}});
+  AckTable acks;
+  const TopicMask shared = shared_outputs(c.roster);
+  EXPECT_EQ(shared, kPoseOut);
+  EXPECT_TRUE(is_upstream(c.roster[0], 1, kStateIn, kPoseOut, shared));
   EXPECT_EQ(missing_acks(c, acks, 1, kStateIn, kPoseOut), std::vector<std::string>{"planner"});
-  EXPECT_FALSE(is_upstream(c.roster[0], 1, kStateIn, 0));  // a sensing that publishes nothing need not wait
-  EXPECT_EQ(critical_path_hops(c.roster), 4);              // Clock -> planner -> sensing -> controller -> physics
+  EXPECT_FALSE(is_upstream(c.roster[0], 1, kStateIn, 0, shared));  // a sensing that publishes nothing need not wait
+  EXPECT_EQ(critical_path_hops(c.roster), 5);  // Clock -> planner -> sensing -> controller -> replayer -> physics
 }
 
 TEST(Lockstep, CriticalPathCountsTheLongestChainOfMessages) {
