@@ -12,6 +12,7 @@
 
 #include "app/number.hpp"
 #include "app/printable.hpp"
+#include "experiment/crossing.hpp"
 #include "learn/sha256.hpp"
 #include "orchestrate/scenario.hpp"
 #include "rod/config.hpp"
@@ -283,6 +284,15 @@ std::vector<std::string> axis_labels(const Axis& a) {
   return out;
 }
 
+AxisRecord axis_record(const Axis& a) {
+  AxisRecord r;
+  r.set_name(axis_name(a));
+  for (const auto& p : a.paths()) r.add_paths(p);
+  for (const auto& v : axis_labels(a)) r.add_values(v);
+  r.set_factor(a.factor());
+  return r;
+}
+
 Experiment parse_experiment(const std::string& text, const std::string& origin, const std::string& base_dir) {
   Experiment e;
   Errors errors;
@@ -382,6 +392,8 @@ Design make_design(const Experiment& input, const std::string& origin, const std
       }
     }
   }
+
+  check_crossings(e, d.base, origin);
 
   // The grid, first axis slowest, repeats innermost.
   const int repeats = e.has_repeats() ? static_cast<int>(e.repeats()) : 1;

@@ -33,6 +33,8 @@ Axis parse_vary(const std::string& text);
 // The axis' name (its own, or its first path) and its value labels in grid order.
 std::string axis_name(const Axis& a);
 std::vector<std::string> axis_labels(const Axis& a);
+// The axis as experiment.json records it: name, paths, value labels, factor.
+AxisRecord axis_record(const Axis& a);
 
 // Parses an experiment file; the scenario path is made relative to the file's folder. Throws AxisError
 // ("FILE: ...").
@@ -69,7 +71,8 @@ struct Design {
 
 // Builds and validates every point. `base_dir` resolves relative file paths in values (the experiment file's
 // folder, or the current folder for command-line axes). Throws AxisError naming the origin, the axis and the
-// value: a path that names nothing, a value of the wrong type, a value the scenario or the rod model refuses.
+// value: a path that names nothing, a value of the wrong type, a value the scenario or the rod model refuses, a
+// crossing that names no numeric axis or no phase of the scenario (experiment/crossing.hpp).
 Design make_design(const Experiment& e, const std::string& origin, const std::string& base_dir, bool quick);
 
 // The file a modified robot model is written to: models/<sha256 of its text, 16 hex>.pbtxt under the results.

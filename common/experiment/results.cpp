@@ -14,6 +14,7 @@
 
 #include "app/atomic_file.hpp"
 #include "app/number.hpp"
+#include "experiment/crossing.hpp"
 #include "orchestrate/commands.hpp"
 
 namespace softloop::experiment {
@@ -85,13 +86,19 @@ Stats stats(const std::vector<double>& v) {
   return s;
 }
 
+}  // namespace
+
 std::string short_number(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.4g", v);
   return b;
 }
 
-}  // namespace
+std::vector<std::string> phase_metric_names() {
+  std::vector<std::string> out;
+  for (const auto* f : metric_fields()) out.push_back(f->name());
+  return out;
+}
 
 RunResult read_summary(const std::string& path) {
   const std::string text = read_text(path);
@@ -390,9 +397,19 @@ std::string report_markdown(const ExperimentRecord& rec, const Table& t) {
     md << ok_count[key] << " |\n";
   }
   md << "\n";
-  if (!rec.plots().empty()) {
+  md << crossings_markdown(rec);
+  // plots/tip-*.png: the offline evaluation's time series (deploy/experiment_plot.py); the others: the metrics
+  std::vector<std::string> tips, others;
+  for (const auto& p : rec.plots()) (fs::path(p).filename().string().rfind("tip-", 0) == 0 ? tips : others).push_back(p);
+  if (!others.empty()) {
     md << "## Plots\n\n";
-    for (const auto& p : rec.plots()) md << "![" << fs::path(p).stem().string() << "](" << p << ")\n\n";
+    for (const auto& p : others) md << "![" << fs::path(p).stem().string() << "](" << p << ")\n\n";
+  }
+  if (!tips.empty()) {
+    md << "## Tip position over time\n\nThe offline evaluation's inputs: the ground-truth physics, the learned models' "
+          "free run and, where evaluated, the first-order physics (the series: `INPUT.csv`, `INPUT-MODEL.csv`, "
+          "`INPUT-physics1.csv` in each training's evaluation folder).\n\n";
+    for (const auto& p : tips) md << "![" << fs::path(p).stem().string() << "](" << p << ")\n\n";
   }
   if (rec.has_plot_error()) md << "Plots: " << rec.plot_error() << "\n\n";
   md << "Wall time of the last invocation: " << short_number(rec.wall_seconds()) << " s; trainings run by it: "
@@ -422,6 +439,22 @@ ExperimentRecord read_record(const std::string& results_dir) {
 void write_results(ExperimentRecord& rec, const std::string& results_dir, const ReportOptions& o) {
   const Table table = results_table(rec, results_dir);
   app::write_file_atomically((fs::path(results_dir) / "results.csv").string(), to_csv(table));
+  rec.clear_crossing_results();
+  for (const auto& c : rec.crossings()) {
+    try {
+      *rec.add_crossing_results() = compute_crossing(c, rec, table);
+    } catch (const std::exception& e) {
+      CrossingResult* r = rec.add_crossing_results();
+      *r->mutable_crossing() = c;
+      r->set_error(e.what());
+    }
+  }
+  const std::string crossings_csv = (fs::path(results_dir) / "crossings.csv").string();
+  if (rec.crossings_size() > 0) {
+    app::write_file_atomically(crossings_csv, to_csv(crossings_table(rec)));
+  } else {
+    fs::remove(crossings_csv);
+  }
   rec.clear_plots();
   rec.clear_plot_error();
   // The plot script reads experiment.json (axes, metrics) and results.csv.

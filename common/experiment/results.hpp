@@ -4,7 +4,10 @@
 //                    every number of the phase's PhaseSummary and every process counter (PROCESS.COUNTER)
 //   experiment.json  the ExperimentRecord (idl/experiment.proto), Protobuf's JSON mapping
 //   plots/*.png      deploy/experiment_plot.py: a line plot per axis (spread over repeats), heat maps for two axes
-//   report.md        the command that reproduces it, the axes, the table of means over repeats, the plots
+//   crossings.csv    Experiment.crossings: per crossing x combination of the other axes x axis value, the means
+//                    and the crossing (experiment/crossing.hpp)
+//   report.md        the command that reproduces it, the axes, the table of means over repeats, the crossings,
+//                    the plots
 // Paths inside the record are relative to the results folder (points/...), so a folder copied from another
 // machine reads the same.
 
@@ -23,6 +26,12 @@ struct RunResult {
 };
 RunResult read_summary(const std::string& path);
 
+// The numeric fields of a PhaseSummary (idl/run_summary.proto), in field order: results.csv's metric columns.
+std::vector<std::string> phase_metric_names();
+
+// A number for report.md: 4 significant digits (%.4g).
+std::string short_number(double v);
+
 // True when `dir`/summary.json exists and says ok.
 bool run_ok(const std::string& dir);
 
@@ -38,7 +47,7 @@ std::string to_csv(const Table& t);
 void refresh_statuses(ExperimentRecord& record, const std::string& results_dir);
 
 // report.md: the command, the axes, the failures, the per-point table of each metric (mean +- sd over repeats,
-// per phase), and the plots.
+// per phase), the crossings (record.crossing_results), the plots, and the offline evaluation's tip plots.
 std::string report_markdown(const ExperimentRecord& record, const Table& table);
 
 struct ReportOptions {
@@ -46,8 +55,9 @@ struct ReportOptions {
   std::string python = "/usr/bin/python3";
 };
 
-// Writes results.csv, the plots, report.md and experiment.json into `results_dir` (the record's plots and
-// counts are filled in).
+// Writes results.csv, crossings.csv (with Experiment.crossings), the plots, report.md and experiment.json into
+// `results_dir` (the record's crossing results, plots and counts are filled in; a crossing the results cannot
+// give keeps its error in its CrossingResult).
 void write_results(ExperimentRecord& record, const std::string& results_dir, const ReportOptions& options);
 
 // experiment.json of a results folder. Throws std::runtime_error naming the file.

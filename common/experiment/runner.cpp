@@ -155,14 +155,9 @@ ExperimentRecord prepare(const Design& d, const RunConfig& c) {
   rec.set_repeats(e.has_repeats() ? e.repeats() : 1);
   for (const auto& m : e.metrics()) rec.add_metrics(m);
   if (rec.metrics_size() == 0) rec.add_metrics("rms_error_m");
-  for (const auto& a : e.axes()) {
-    AxisRecord* ar = rec.add_axes();
-    ar->set_name(axis_name(a));
-    for (const auto& p : a.paths()) ar->add_paths(p);
-    for (const auto& v : axis_labels(a)) ar->add_values(v);
-    ar->set_factor(a.factor());
-  }
+  for (const auto& a : e.axes()) *rec.add_axes() = axis_record(a);
   *rec.mutable_evaluation() = e.evaluation();
+  *rec.mutable_crossings() = e.crossings();
   for (const auto& [key, t] : d.trainings) {
     const std::string dir = (fs::path(cache) / key).string();
     scenario::Scenario s = t.scenario;

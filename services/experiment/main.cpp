@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/shutdown.hpp"
+#include "experiment/crossing.hpp"
 #include "experiment/design.hpp"
 #include "experiment/results.hpp"
 #include "experiment/runner.hpp"
@@ -25,7 +26,7 @@ namespace {
 struct Options {
   std::string file, scenario, results_dir, cache_dir, bin_dir, name, shard = "0/1";
   std::string plot_script = std::string(SOFTLOOP_SOURCE_DIR) + "/deploy/experiment_plot.py";
-  std::vector<std::string> vary, set, metrics;
+  std::vector<std::string> vary, set, metrics, crossings;
   int repeats = 0;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool quick = false, no_plots = false, point_plots = false;
@@ -38,6 +39,9 @@ void add_design_options(CLI::App* c, Options& o) {
   c->add_option("--set", o.set, "a fixed assignment applied to the base scenario: PATH=VALUE | PATH*=FACTOR");
   c->add_option("--repeats", o.repeats, "seeds per point (seed, seed + 1, ...)")->check(CLI::PositiveNumber);
   c->add_option("--metric", o.metrics, "PhaseSummary field for report.md and the plots (default rms_error_m)");
+  c->add_option("--crossing", o.crossings,
+                 "AXIS:PHASE:VERSUS_PHASE[:METRIC]: the AXIS value where PHASE's mean METRIC (default rms_error_m) "
+                 "reaches VERSUS_PHASE's (report.md, crossings.csv)");
   c->add_option("--name", o.name, "experiment name (command line experiments)");
   c->add_option("--results-dir", o.results_dir, "results folder (default: the file's results_dir, else runs/experiments/NAME)");
   c->add_option("--cache-dir", o.cache_dir, "trainings cache, may be shared by experiments (default RESULTS/training)");
@@ -71,6 +75,7 @@ experiment::Design design(const Options& o, std::string& results_dir) {
   for (const auto& s : o.set) e.add_set(s);
   if (o.repeats > 0) e.set_repeats(static_cast<unsigned>(o.repeats));
   for (const auto& m : o.metrics) e.add_metrics(m);
+  for (const auto& x : o.crossings) *e.add_crossings() = experiment::parse_crossing(x);
   if (!o.name.empty()) e.set_name(o.name);
   results_dir = o.results_dir;
   if (results_dir.empty()) results_dir = e.results_dir();
@@ -79,6 +84,13 @@ experiment::Design design(const Options& o, std::string& results_dir) {
     results_dir = "runs/experiments/" + stem + (o.quick ? "-quick" : "");
   }
   return experiment::make_design(e, origin, base_dir, o.quick);
+}
+
+// A crossing the results could not give (no successful run of a phase, say): on stderr as well as in report.md.
+void report_crossing_errors(const experiment::ExperimentRecord& rec) {
+  for (const auto& x : rec.crossing_results()) {
+    if (x.has_error()) std::cerr << "softloop-experiment: crossing " << x.crossing().axis() << ": " << x.error() << "\n";
+  }
 }
 
 bool parse_shard(const std::string& text, int* k, int* n) {
@@ -126,6 +138,7 @@ int main(int argc, char** argv) {
       fs::create_directories(out_dir);
       experiment::ExperimentRecord rec = experiment::merge_records(dirs, out_dir);
       experiment::write_results(rec, out_dir, c.report);
+      report_crossing_errors(rec);
       std::cout << "softloop-experiment: " << rec.points_done() << "/" << rec.points_total() << " runs done, "
                 << rec.points_failed() << " failed\n";
       std::cout << (fs::path(out_dir) / "experiment.json").string() << std::endl;
@@ -157,6 +170,7 @@ int main(int argc, char** argv) {
     std::cout << "softloop-experiment: " << d.points.size() << " runs (" << d.trainings.size()
               << " distinct trainings), " << c.jobs << " at a time, results in " << c.results_dir << std::endl;
     const experiment::RunOutcome r = experiment::run_experiment(d, c);
+    report_crossing_errors(r.record);
     std::cout << "softloop-experiment: " << r.record.points_done() << "/" << r.record.points_total() << " runs done, "
               << r.record.points_failed() << " failed, " << r.record.trainings_run() << " trainings run, "
               << r.record.wall_seconds() << " s wall; report " << (fs::path(c.results_dir) / "report.md").string() << "\n";

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Usage: experiment_test.sh SOFTLOOP_EXPERIMENT CASE
 # softloop-experiment over softloop-run over fake services (tests/multiprocess/orchestrate/fake_service.sh): no DDS,
-# seconds per case. CASE = cache | resume | failure | merge | parallel | refusal | interrupt.
+# seconds per case. CASE = cache | resume | failure | merge | parallel | refusal | interrupt | crossing.
 set -u
 exp=$1 case=$2
 here=$(cd "$(dirname "$0")" && pwd)
@@ -132,6 +132,40 @@ case $case in
     [ ! -e "$dir/x" ] || fail "something was written before the refusal"
     run --vary defaults.controler.latency_s=0 --results-dir "$dir/x" >"$dir/out" 2>"$dir/err"; rc=$?
     [ $rc -eq 2 ] && grep -q 'has no field "controler"' "$dir/err" || fail "unknown path: $(cat "$dir/err")"
+    # crossings: an axis that is none, a phase the scenario does not have, a malformed flag
+    run --vary defaults.controller.latency_s=0,0.02 --crossing latency:closed_loop:training --results-dir "$dir/x" \
+      >"$dir/out" 2>"$dir/err"; rc=$?
+    [ $rc -eq 2 ] && grep -q 'crossings\[0\].axis = "latency": not an axis of the experiment (axes: defaults.controller.latency_s)' "$dir/err" \
+      || fail "crossing axis: exit $rc, $(cat "$dir/err")"
+    run --vary defaults.controller.latency_s=0,0.02 --crossing defaults.controller.latency_s:closed_loop:open_loop \
+      --results-dir "$dir/x" >"$dir/out" 2>"$dir/err"; rc=$?
+    [ $rc -eq 2 ] && grep -q 'crossings\[0\].versus_phase = "open_loop": not a phase of the scenario .* (phases: training, closed_loop)' "$dir/err" \
+      || fail "crossing phase: exit $rc, $(cat "$dir/err")"
+    run --vary defaults.controller.latency_s=0,0.02 --crossing defaults.controller.latency_s --results-dir "$dir/x" \
+      >"$dir/out" 2>"$dir/err"; rc=$?
+    [ $rc -eq 2 ] && grep -q -- '--crossing defaults.controller.latency_s: must be AXIS:PHASE:VERSUS_PHASE' "$dir/err" \
+      || fail "crossing flag: exit $rc, $(cat "$dir/err")"
+    [ ! -e "$dir/x" ] || fail "something was written before a crossing's refusal"
+    ;;
+  crossing)
+    # --crossing over two shards merged by report: the fake planner's path gives both phases the same RMS error,
+    # so closed loop >= open loop already at the smallest latency, at both noise levels.
+    { cat "$dir/s.pbtxt"; echo 'phases { name: "open_loop" kind: TRACK processes { controller { mode: OPEN } } }'; } >"$dir/s2.pbtxt"
+    for k in 0 1; do
+      "$exp" run --scenario "$dir/s2.pbtxt" --no-plots --vary defaults.sensing.latency_s+defaults.controller.latency_s=0,0.02 \
+        --vary defaults.sensing.noise_sigma_m=0,0.001 --crossing defaults.sensing.latency_s:closed_loop:open_loop \
+        --shard $k/2 --results-dir "$dir/c$k" >"$dir/out$k" 2>&1
+      [ $? -eq 1 ] || fail "shard $k: a partial run must exit 1"
+    done
+    grep -q "| 0.001 | — (no successful run of closed_loop at defaults.sensing.latency_s = 0, open_loop at" "$dir/c0/report.md" \
+      || fail "shard 0's report does not say which runs its crossing lacks: $(grep -A7 '## Crossings' "$dir/c0/report.md")"
+    "$exp" report "$dir/c0" "$dir/c1" --out "$dir/merged" --no-plots >"$dir/out" 2>"$dir/err" || fail "report exit $?"
+    grep -q "^## Crossings" "$dir/merged/report.md" || fail "report.md has no crossings"
+    [ "$(grep -c "≤ 0 (closed_loop ≥ open_loop already at the smallest value)" "$dir/merged/report.md")" = 2 ] \
+      || fail "report.md: $(grep -A6 '## Crossings' "$dir/merged/report.md")"
+    [ "$(json "$dir/merged/experiment.json" "[(x['axes']['defaults.sensing.noise_sigma_m'], x['status'], x['value']) for x in r['crossing_results'][0]['rows']]")" \
+      = "[('0', 'below_grid', 0), ('0.001', 'below_grid', 0)]" ] || fail "experiment.json: $(json "$dir/merged/experiment.json" "r['crossing_results']")"
+    [ "$(wc -l <"$dir/merged/crossings.csv")" = 5 ] || fail "crossings.csv: $(cat "$dir/merged/crossings.csv")"
     ;;
   interrupt)
     # Ctrl-C: every softloop-run stopped, the record says interrupted, the same command resumes.

@@ -4,7 +4,8 @@
 # after the other with one shared training cache: the first tracking study trains once, the other two train
 # nothing; the model studies train one arm each and evaluate its models offline. Checks that
 # every point finished, that the results, plots and report exist, and the physically expected direction of the
-# rate x latency x noise sweep: more loop latency, larger closed-loop error. (Every point's softloop-run checks
+# rate x latency x noise sweep: more loop latency, larger closed-loop error, and its crossing of the open loop in
+# report.md and experiment.json. (Every point's softloop-run checks
 # that nothing of its phases is left running or in /dev/shm, and fails the point otherwise.)
 set -u
 exp=$1 src=$2
@@ -57,6 +58,24 @@ for noise in ("0", "0.001"):
     lo, hi = rms[("0", noise)], rms[("0.03", noise)]
     print(f"noise {noise}: closed-loop RMS {lo * 1e3:.3f} mm without latency, {hi * 1e3:.3f} mm with 60 ms")
     assert hi > 1.2 * lo, (noise, lo, hi)
+EOP
+# the latency where the closed loop stops beating the open loop: one row per rate x noise x law, in report.md too
+"$py" - "$dir/rate-latency-noise" <<'EOP' || fail "crossing"
+import json, os, sys
+d = sys.argv[1]
+r = json.load(open(os.path.join(d, "experiment.json")))
+(x,) = r["crossing_results"]
+assert "error" not in x, x["error"]
+rows = x["rows"]
+assert sorted(row["axes"]["noise_sigma_m"] for row in rows) == ["0", "0.001"], rows
+for row in rows:
+    assert row["status"] in ("crossed", "below_grid", "above_grid"), row
+    assert [g["label"] for g in row["grid"]] == ["0", "0.03"] and all(g["phase_n"] == g["versus_n"] == 1 for g in row["grid"]), row
+    assert abs(row["scaled_value"] - 2 * row["value"]) < 1e-12, row
+    print(f"noise {row['axes']['noise_sigma_m']}: crossing {row['status']} at latency_each_s {row['value']}")
+md = open(os.path.join(d, "report.md")).read()
+assert "## Crossings" in md and md.count("| 100 | ") >= 2, md
+assert os.path.exists(os.path.join(d, "crossings.csv"))
 EOP
 left=$(pgrep -f -- "$dir" || true)
 [ -z "$left" ] || fail "processes left running: $left"

@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
 
 #include "../orchestrate/temp_dir.hpp"
@@ -283,6 +284,64 @@ TEST_F(DesignTest, MalformedExperimentsAreRefused) {
                            phases { name: "b" kind: TRAIN })");
   e.set_scenario(dir / "two.pbtxt");
   EXPECT_NE(refusal(e).find("both TRAIN"), std::string::npos) << refusal(e);
+}
+
+TEST_F(DesignTest, CrossingsAreRefusedBeforeAnythingRunsNamingTheFieldAndTheValue) {
+  const auto with = [&](const std::vector<std::string>& vary, const std::string& crossing) {
+    Experiment e = exp(vary);
+    if (!google::protobuf::TextFormat::ParseFromString(crossing, e.add_crossings())) ADD_FAILURE() << crossing;
+    return e;
+  };
+  const std::vector<std::string> lat{"defaults.sensing.latency_s+defaults.controller.latency_s=0,0.01,0.03",
+                                     "defaults.sensing.noise_sigma_m=0,0.001"};
+  const std::string ok = R"(axis: "defaults.sensing.latency_s" phase: "closed_loop" versus_phase: "open_loop")";
+  EXPECT_EQ(refusal(with(lat, ok)), "");
+  EXPECT_EQ(refusal(with(lat, ok + R"( scaled_name: "loop_latency_s" scale: 2)")), "");
+  EXPECT_EQ(refusal(with(lat, R"(axis: "latency" phase: "closed_loop" versus_phase: "open_loop")")),
+            "e.pbtxt: crossings[0].axis = \"latency\": not an axis of the experiment (axes: defaults.sensing.latency_s, "
+            "defaults.sensing.noise_sigma_m)");
+  EXPECT_EQ(refusal(with({"defaults.controller.mode=CLOSED,OPEN"},
+                         R"(axis: "defaults.controller.mode" phase: "closed_loop" versus_phase: "open_loop")")),
+            "e.pbtxt: crossings[0].axis = defaults.controller.mode: value \"CLOSED\" is not a number; a crossing needs a "
+            "numeric axis");
+  EXPECT_EQ(refusal(with({"defaults.controller.latency_s=0.01"},
+                         R"(axis: "defaults.controller.latency_s" phase: "closed_loop" versus_phase: "open_loop")")),
+            "e.pbtxt: crossings[0].axis = \"defaults.controller.latency_s\": has 1 value; a crossing needs at least two");
+  EXPECT_EQ(refusal(with({"defaults.controller.latency_s=0.01,0.010"},
+                         R"(axis: "defaults.controller.latency_s" phase: "closed_loop" versus_phase: "open_loop")")),
+            "e.pbtxt: crossings[0].axis = \"defaults.controller.latency_s\": value \"0.010\" is the same number as \"0.01\"");
+  EXPECT_EQ(refusal(with(lat, R"(axis: "defaults.sensing.latency_s" phase: "closed" versus_phase: "open_loop")")),
+            "e.pbtxt: crossings[0].phase = \"closed\": not a phase of the scenario " + scenario +
+                " (phases: training, closed_loop, open_loop)");
+  EXPECT_NE(refusal(with(lat, R"(axis: "defaults.sensing.latency_s" phase: "closed_loop" versus_phase: "open")"))
+                .find("crossings[0].versus_phase = \"open\": not a phase of the scenario"),
+            std::string::npos);
+  EXPECT_NE(refusal(with(lat, R"(axis: "defaults.sensing.latency_s" phase: "open_loop" versus_phase: "open_loop")"))
+                .find("crossings[0].versus_phase = \"open_loop\": the same phase as crossings[0].phase"),
+            std::string::npos);
+  EXPECT_NE(refusal(with(lat, ok + R"( metric: "rms_m")")).find("crossings[0].metric = \"rms_m\": not a numeric field of a "
+                                                                 "phase summary (wall_seconds, "),
+            std::string::npos)
+      << refusal(with(lat, ok + R"( metric: "rms_m")"));
+  EXPECT_NE(refusal(with(lat, ok + R"( scaled_name: "loop latency" scale: 2)")).find("scaled_name = \"loop latency\""),
+            std::string::npos);
+  EXPECT_NE(refusal(with(lat, ok + R"( scaled_name: "loop_latency_s")")).find("crossings[0].scale = 0: must be a positive"),
+            std::string::npos);
+  EXPECT_NE(refusal(with(lat, ok + R"( scale: 2)")).find("crossings[0].scale = 2: given without a scaled_name"),
+            std::string::npos);
+  // the quick variant's axes are the ones checked
+  Experiment q = with(lat, ok);
+  Axis* one = q.mutable_quick()->add_axes();
+  *one = parse_vary("defaults.sensing.latency_s+defaults.controller.latency_s=0.03");
+  EXPECT_EQ(refusal(q), "");
+  EXPECT_NE([&] {
+    try {
+      make_design(q, "e.pbtxt", dir.path.string(), true);
+    } catch (const AxisError& x) {
+      return std::string(x.what());
+    }
+    return std::string();
+  }().find("has 1 value"), std::string::npos);
 }
 
 TEST_F(DesignTest, ExperimentFilesResolveTheScenarioFromTheirFolder) {

@@ -1,6 +1,8 @@
 // results.csv, report.md and the merging of folders where parts of one experiment ran.
 #include "experiment/results.hpp"
 
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 #include "../orchestrate/temp_dir.hpp"
@@ -24,6 +26,22 @@ std::string summary(bool ok, double rms) {
   if (ok) p.set_rms_error_m(rms);
   (*(*p.mutable_processes())["controller"].mutable_report()->mutable_counters())["steps"] = 40;
   return orchestrate::summary_json(run, {p});
+}
+
+// A summary.json with a closed-loop and an open-loop TRACK phase of the given RMS errors.
+std::string two_phases(double closed_rms, double open_rms) {
+  run_summary::RunSummary run;
+  run.set_ok(true);
+  std::vector<run_summary::PhaseSummary> phases;
+  for (const auto& [name, rms] : {std::pair<const char*, double>{"closed_loop", closed_rms}, {"open_loop", open_rms}}) {
+    run.add_phases(name);
+    run_summary::PhaseSummary p;
+    p.set_kind("track");
+    p.set_ok(true);
+    p.set_rms_error_m(rms);
+    phases.push_back(p);
+  }
+  return orchestrate::summary_json(run, phases);
 }
 
 ExperimentRecord record(const std::vector<std::string>& latencies) {
@@ -107,6 +125,47 @@ TEST(Results, ReportMergesTwoPartialFolders) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("holds another experiment"), std::string::npos) << e.what();
   }
+}
+
+TEST(Results, RunAndMergedReportsGiveTheCrossing) {
+  TempDir a("experiment-crossing-a"), b("experiment-crossing-b"), out("experiment-crossing-out");
+  ExperimentRecord r = record({"0", "0.02", "0.05"});
+  Crossing* c = r.add_crossings();
+  c->set_axis("latency");
+  c->set_phase("closed_loop");
+  c->set_versus_phase("open_loop");
+  // closed 1, 2, 4 mm against open 3 mm: d = -1, -1, +1 mm, the crossing halfway between 0.02 and 0.05 s
+  a.file("points/p0000-r0/run/summary.json", two_phases(0.001, 0.003));
+  a.file("points/p0001-r0/run/summary.json", two_phases(0.002, 0.003));
+  b.file("points/p0002-r0/run/summary.json", two_phases(0.004, 0.003));
+  a.file("experiment.json", record_json(r));
+  b.file("experiment.json", record_json(r));
+  // a alone: the third value has no run yet
+  ExperimentRecord ra = read_record(a.path.string());
+  refresh_statuses(ra, a.path.string());
+  write_results(ra, a.path.string(), {});
+  ASSERT_EQ(ra.crossing_results_size(), 1);
+  ASSERT_EQ(ra.crossing_results(0).rows_size(), 1);
+  EXPECT_EQ(ra.crossing_results(0).rows(0).status(), "incomplete");
+  // merged: every value
+  ExperimentRecord m = merge_records({a.path.string(), b.path.string()}, out.path.string());
+  write_results(m, out.path.string(), {});
+  const ExperimentRecord back = read_record(out.path.string());
+  ASSERT_EQ(back.crossing_results_size(), 1);
+  ASSERT_EQ(back.crossing_results(0).rows_size(), 1);
+  EXPECT_EQ(back.crossing_results(0).rows(0).status(), "crossed");
+  EXPECT_DOUBLE_EQ(back.crossing_results(0).rows(0).value(), 0.035);
+  std::ifstream md(out / "report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("## Crossings"), std::string::npos) << text;
+  EXPECT_NE(text.find("| 0.035 | 0.001 / 0.003 | 0.002 / 0.003 | 0.004 / 0.003 |"), std::string::npos) << text;
+  EXPECT_TRUE(std::filesystem::exists(out / "crossings.csv"));
+  // the results lack the phase: the crossing keeps the error, the rest of the report is written
+  m.mutable_crossings(0)->set_phase("delayed");
+  write_results(m, out.path.string(), {});
+  ASSERT_EQ(m.crossing_results_size(), 1);
+  EXPECT_EQ(m.crossing_results(0).error(),
+            "crossing.phase = \"delayed\": no run in results.csv has this phase (phases: closed_loop, open_loop)");
 }
 
 }  // namespace
