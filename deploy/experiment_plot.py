@@ -7,6 +7,10 @@ Reads RESULTS_DIR/experiment.json (axes, metrics) and RESULTS_DIR/results.csv, a
                           the other axes (up to 12 lines), mean over the repeats with their min-max spread
   METRIC-AXIS1-AXIS2.png  with two or more axes: a heat map of the mean over the first two axes, one panel per
                           phase (and per value of the further axes, up to 12 panels)
+  tip-INPUT.png           with an offline evaluation (Experiment.evaluation): per held-out input, the tip position
+                          x, y, z [mm] over time: the ground-truth physics, each forward model's free run and, where
+                          evaluated, the first-order physics (the CSVs of each training's evaluation folder); with
+                          several trainings one file per training, tip-INPUT-KEY.png (the first 12)
 Only rows of successful phases (ok = 1) with the metric set count; training phases are left out of the plots.
 """
 import csv
@@ -30,6 +34,72 @@ def as_number(v):
         return None
 
 
+def read_series(path, prefix):
+    """t [s] and the tip's x, y, z [mm] from a softloop-learn export CSV: columns t_s, PREFIXx_m, PREFIXy_m,
+    PREFIXz_m (empty cells, where a prediction is undefined, as NaN); None when the file is missing."""
+    if not os.path.exists(path):
+        return None
+    rows = list(csv.DictReader(open(path)))
+    cell = lambda r, c: float(r[c]) * 1e3 if r[c] != "" else float("nan")
+    return [float(r["t_s"]) for r in rows], [[cell(r, prefix + c + "_m") for r in rows] for c in "xyz"]
+
+
+def json_number(path, key):
+    try:
+        return json.load(open(path)).get(key)
+    except (OSError, ValueError):
+        return None
+
+
+def training_label(rec, key):
+    """The axis values shared by every point that uses the training, e.g. ", arm=x1.5"."""
+    axes = [p["axes"] for p in rec.get("points", []) if p.get("training") == key]
+    if not axes:
+        return ""
+    shared = {k: v for k, v in axes[0].items() if all(a.get(k) == v for a in axes)}
+    return "".join(f", {k}={v}" for k, v in sorted(shared.items()))
+
+
+def tip_plots(out, rec):
+    ev = rec.get("evaluation") or {}
+    forward = [m for m in ev.get("models", []) if m.startswith("forward")]
+    trainings = [t for t in rec.get("trainings", []) if t.get("eval_dir") and t.get("eval_status") == "done"][:12]
+    safe = lambda s: "".join(c if c.isalnum() or c in "-_." else "_" for c in s)
+    for t in trainings:
+        d = os.path.join(out, t["eval_dir"])
+        for inp in ev.get("inputs", []):
+            name = inp["name"]
+            truth = read_series(os.path.join(d, name + ".csv"), "")
+            if truth is None:
+                continue
+            lines = [("ground-truth physics", truth, dict(color="k", lw=2.0, alpha=0.6))]
+            for i, m in enumerate(forward):
+                s = read_series(os.path.join(d, f"{name}-{m}.csv"), "free_run_")
+                rss = json_number(os.path.join(d, f"{name}-{m}.json"), "free_run_rss_m")
+                if s is not None:
+                    tag = f"{m} free run" + (f" (RSS {rss * 1e3:.3g} mm)" if rss is not None else "")
+                    lines.append((tag, s, dict(color=f"C{i}", lw=1.2, ls="--")))
+            if inp.get("first_order_physics"):
+                s = read_series(os.path.join(d, f"{name}-physics1.csv"), "")
+                rss = json_number(os.path.join(d, f"{name}-physics1.json"), "rss_m")
+                if s is not None:
+                    tag = "first-order physics" + (f" (RSS {rss * 1e3:.3g} mm)" if rss is not None else "")
+                    lines.append((tag, s, dict(color="C3", lw=1.2, ls=":")))
+            fig, axs = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+            for ax, c, k in zip(axs, "xyz", range(3)):
+                for tag, (ts, xyz), style in lines:
+                    ax.plot(ts, xyz[k], label=tag, **style)
+                ax.set_ylabel(f"tip {c} [mm]")
+                ax.grid(alpha=0.3)
+            axs[0].legend(fontsize=7)
+            axs[-1].set_xlabel("t [s]")
+            fig.suptitle(f"{rec['name']}: tip position, input {name}{training_label(rec, t['key'])}", fontsize=9)
+            fig.tight_layout()
+            suffix = "" if len(trainings) == 1 else "-" + safe(t["key"])
+            fig.savefig(os.path.join(out, "plots", f"tip-{safe(name)}{suffix}.png"), dpi=110)
+            plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -42,6 +112,8 @@ def main():
     phases = list(dict.fromkeys(r["phase"] for r in rows))
     safe = lambda s: "".join(c if c.isalnum() or c in "-_." else "_" for c in s)
     scale = lambda m: (1e3, m[:-2] + " [mm]") if m.endswith("_m") else (1.0, m)
+
+    tip_plots(out, rec)
 
     def values(metric, where):
         return [float(r[metric]) for r in rows if r.get(metric) and all(r[k] == v for k, v in where.items())]

@@ -107,7 +107,9 @@ std::string failure(const std::string& run_dir, const std::string& log, const or
 
 // The offline evaluation of one training's models: held-out inputs recorded by softloop-learn on the training's
 // robot model at its rate, each model's `softloop-learn eval` on each (and the first-order physics' compare), one
-// JSON line per file; `done` last. Runs in its own folder.
+// JSON line per file; the time series as `softloop-learn export` CSVs: INPUT.csv (the ground truth), INPUT-MODEL.csv
+// (the model's one-step and free-run predictions), INPUT-physics1.csv (the first-order physics); `done` last. Runs
+// in its own folder.
 std::string eval_script(const Evaluation& ev, const RunConfig& c, const scenario::Scenario& training,
                         const std::string& phase) {
   const scenario::Processes p = orchestrate::effective_processes(training, training.phases(0));
@@ -122,17 +124,22 @@ std::string eval_script(const Evaluation& ev, const RunConfig& c, const scenario
       args += ' ';
       args += command_line({a});
     }
-    sh += L + " babble --model " + M + " --rate " + rate + args + " --out " + in.name() + ".pb > " + in.name() +
-          ".babble.log 2>&1\n";
+    const std::string& n = in.name();
+    sh += L + " babble --model " + M + " --rate " + rate + args + " --out " + n + ".pb > " + n + ".babble.log 2>&1\n";
+    sh += L + " export --data " + n + ".pb --out " + n + ".csv > " + n + ".export.log 2>&1\n";
     for (const auto& m : ev.models()) {
-      sh += L + " eval --model " + command_line({orchestrate::PhaseFiles::model(models, m)}) + " --data " + in.name() +
-            ".pb 2> " + in.name() + "-" + m + ".log | tail -n 1 > " + in.name() + "-" + m + ".json\n";
+      const std::string model = command_line({orchestrate::PhaseFiles::model(models, m)});
+      sh += L + " eval --model " + model + " --data " + n + ".pb 2> " + n + "-" + m + ".log | tail -n 1 > " + n + "-" + m +
+            ".json\n";
+      sh += L + " export --data " + n + ".pb --model " + model + " --out " + n + "-" + m + ".csv > " + n + "-" + m +
+            ".export.log 2>&1\n";
     }
     if (in.first_order_physics()) {
-      sh += L + " babble --model " + M + " --rate " + rate + args + " --dynamics first_order --out " + in.name() +
-            "-physics1.pb > " + in.name() + "-physics1.babble.log 2>&1\n";
-      sh += L + " compare --data " + in.name() + "-physics1.pb --reference " + in.name() + ".pb 2> " + in.name() +
-            "-physics1.log | tail -n 1 > " + in.name() + "-physics1.json\n";
+      sh += L + " babble --model " + M + " --rate " + rate + args + " --dynamics first_order --out " + n +
+            "-physics1.pb > " + n + "-physics1.babble.log 2>&1\n";
+      sh += L + " compare --data " + n + "-physics1.pb --reference " + n + ".pb 2> " + n + "-physics1.log | tail -n 1 > " +
+            n + "-physics1.json\n";
+      sh += L + " export --data " + n + "-physics1.pb --out " + n + "-physics1.csv > " + n + "-physics1.export.log 2>&1\n";
     }
   }
   return sh + "touch done\n";

@@ -5,7 +5,7 @@
 # nothing; the model studies train one arm each and evaluate its models offline. Checks that
 # every point finished, that the results, plots and report exist, and the physically expected direction of the
 # rate x latency x noise sweep: more loop latency, larger closed-loop error, and its crossing of the open loop in
-# report.md and experiment.json. (Every point's softloop-run checks
+# report.md and experiment.json; the model studies' time series and tip plots. (Every point's softloop-run checks
 # that nothing of its phases is left running or in /dev/shm, and fails the point otherwise.)
 set -u
 exp=$1 src=$2
@@ -47,6 +47,34 @@ rows = list(csv.DictReader(open(sys.argv[1])))
 for kind in ("forward1", "forward2"):
     ev = [r for r in rows if r["phase"] == "eval_babble_" + kind]
     assert ev and all(r["ok"] == "1" and float(r["free_run_rss_m"]) > 0 for r in ev), (kind, ev)
+EOP
+done
+# the offline evaluation's time series: per training and input the ground truth, each model's predictions and the
+# first-order physics as CSVs of the input's length, and the tip position over time drawn and in report.md
+for name in learning density-viscosity arms; do
+  "$py" - "$dir/$name" <<'EOP' || fail "$name: time series"
+import csv, json, os, sys
+d = sys.argv[1]
+r = json.load(open(os.path.join(d, "experiment.json")))
+ev, trainings = r["evaluation"], r["trainings"]
+md = open(os.path.join(d, "report.md")).read()
+assert "## Tip position over time" in md, md
+for t in trainings:
+    e = os.path.join(d, t["eval_dir"])
+    for inp in ev["inputs"]:
+        n = inp["name"]
+        samples = json.load(open(os.path.join(e, n + "-forward1.json")))["n_samples"]
+        files = {n + ".csv": ["x_m", "y_m", "z_m"]}
+        files.update({f"{n}-{m}.csv": ["x_m", "free_run_x_m", "free_run_y_m", "free_run_z_m"] for m in ev["models"]})
+        if inp.get("first_order_physics"):
+            files[n + "-physics1.csv"] = ["x_m", "y_m", "z_m"]
+        for f, columns in files.items():
+            rows = list(csv.reader(open(os.path.join(e, f))))
+            assert rows[0][0] == "t_s" and all(c in rows[0] for c in columns), (f, rows[0])
+            assert len(rows) - 1 == samples, (f, len(rows) - 1, samples)
+        png = f"plots/tip-{n}.png" if len(trainings) == 1 else f"plots/tip-{n}-{t['key']}.png"
+        assert png in r["plots"] and os.path.getsize(os.path.join(d, png)) > 0 and f"({png})" in md, (png, r["plots"])
+print(os.path.basename(d), "time series and tip plots of", len(trainings), "trainings ok")
 EOP
 done
 # more latency, larger closed-loop error, at every noise level
