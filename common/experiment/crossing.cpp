@@ -8,6 +8,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "app/number.hpp"
 #include "experiment/design.hpp"
