@@ -14,14 +14,28 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(SOFTLOOP_BUILD_TESTS "Build unit, integration and multi-process tests" ON)
 option(SOFTLOOP_BUILD_BENCH "Build the benchmarks under tests/bench" ON)
-option(SOFTLOOP_NATIVE "Tune for the build machine (-march=native)" OFF)
+set(SOFTLOOP_ARCH "auto" CACHE STRING
+    "Instruction set of every target: auto (AVX2 and FMA if this machine's CPU has both, else the compiler's \
+default), or a -march value: native, x86-64 (binaries that run on every x86-64 CPU), x86-64-v3, ...")
 option(SOFTLOOP_FUZZ "Build tests/fuzz as libFuzzer targets (clang; deploy/fuzz.sh) instead of corpus smoke tests" OFF)
 
 # Warnings for the project's own code; generated code gets none (see idl/).
 set(SOFTLOOP_WARNINGS -Wall -Wextra -Wpedantic)
-if(SOFTLOOP_NATIVE)
-  add_compile_options(-march=native)
+# AVX2 and FMA (Intel since 2013, AMD since 2015) train the learned models about 4x faster than the compiler's
+# default SSE2 (Eigen's products, README "Learning"); results differ between the two in the last digits.
+set(softloop_arch_flags "")
+if(SOFTLOOP_ARCH STREQUAL "auto")
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND EXISTS /proc/cpuinfo)
+    file(STRINGS /proc/cpuinfo softloop_cpu_flags REGEX "^flags" LIMIT_COUNT 1)
+    if(softloop_cpu_flags MATCHES " avx2( |$)" AND softloop_cpu_flags MATCHES " fma( |$)")
+      set(softloop_arch_flags -mavx2 -mfma)
+    endif()
+  endif()
+else()
+  set(softloop_arch_flags -march=${SOFTLOOP_ARCH})
 endif()
+add_compile_options(${softloop_arch_flags})
+message(STATUS "softloop: SOFTLOOP_ARCH=${SOFTLOOP_ARCH}: ${softloop_arch_flags}")
 
 # Every dependency from Debian 12 packages (deploy/install-deps.sh).
 find_package(fastcdr REQUIRED)

@@ -416,7 +416,7 @@ Design make_design(const Experiment& input, const std::string& origin, const std
     }
     for (int r = 0; r < repeats; ++r) {
       Point p;
-      char id[32];
+      char id[48];
       std::snprintf(id, sizeof id, "p%04zu-r%d", index, r);
       p.id = id;
       p.index = static_cast<int>(index);

@@ -55,7 +55,7 @@ Eigen::MatrixXd free_run(const TrainedModel& m, const Eigen::MatrixXd& tension, 
     assemble_input(m.kind, x_i, x_prev, tension.col(i), Eigen::Vector3d::Zero(), u);
     // x^_{i+1} = f(x^_i, [x^_{i-1},] tau_i)
     predict_one(m, u, x_next, work);
-    X.col(i + 1) = x_next;
+    X.block<3, 1>(0, i + 1) = x_next;
   }
   return X;
 }

@@ -49,6 +49,7 @@ struct Simulator::Impl final : WProblem {
   sundials::LinearSolver LS;
   sundials::CVodeMem cvode;  // Method::bdf
   sundials::ARKStepMem ark;  // Method::esdirk
+  Eigen::LLT<Eigen::MatrixXd> H_llt;
   // Method::rosenbrock_w: the integrator, its state and W: second order W = [[0, I], [W21, W22]], first order W.
   RosenbrockW rw;
   Eigen::VectorXd rw_y, rw_atol;
@@ -66,7 +67,6 @@ struct Simulator::Impl final : WProblem {
         qw(Eigen::VectorXd::Zero(n)), qdw(Eigen::VectorXd::Zero(n)), drag_work(n), dF_dv(n, n), jac_work(n, n),
         H_llt(n), rw(n_state), rw_y(n_state), rw_atol(n_state), W21(n, n), W22(n, n),
         S_work(n, n), S_lu(n) {}
-  Eigen::LLT<Eigen::MatrixXd> H_llt;
 
   // y' = f(t, y); 0 ok, 1 recoverable (CVODE retries with a smaller step), -1 fatal.
   int rhs(const double* y_in, double* y_dot) {

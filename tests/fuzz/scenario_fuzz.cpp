@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const auto s = orchestrate::parse_scenario(fuzz::text(data, size), "scenario.pbtxt",
                                                SOFTLOOP_SOURCE_DIR "/deploy/scenarios");
-    orchestrate::PhaseContext ctx{"/bin-dir", "/phase-dir", 7, "/models", "/models/dataset.pb"};
+    orchestrate::PhaseContext ctx{"/bin-dir", "/phase-dir", 7, "/models", "/models/dataset.pb", ""};
     for (const auto& phase : s.phases()) {
       const auto p = orchestrate::effective_processes(s, phase);
       const double d = orchestrate::phase_duration_s(s, phase);

@@ -34,7 +34,7 @@ EOP
   trainings=$((trainings + n))
   echo "$name: $n trainings run"
   # the single-section arm with the quick training settings was trained by an earlier study (in name order)
-  case $name in laws|learning|rate-latency-noise|tracking) [ "$n" = 0 ] || fail "$name trained $n times; the cache has its training" ;; esac
+  case $name in latency-noise|laws|learning|rate-latency-noise|tracking) [ "$n" = 0 ] || fail "$name trained $n times; the cache has its training" ;; esac
 done
 # nothing trained twice: 2 four-section arms, the single-section arm, and its density x2
 [ "$trainings" = "$(ls "$dir/cache" | wc -l)" ] && [ "$trainings" = 4 ] \

@@ -66,7 +66,7 @@ TEST(LearnedModels, ForwardJacobiansMatchCentralDifferences) {
     f.predict(x, xp, tau, y, A, B, C);
     Eigen::Vector3d y0;
     f.predict(x, xp, tau, y0);
-    EXPECT_EQ(y, y0);
+    EXPECT_LT((y - y0).norm(), 1e-15 * y0.norm());  // the same to rounding (the two paths fuse differently)
     const double eps = 1e-6;
     for (int j = 0; j < 3; ++j) {
       Eigen::Vector3d p, q;

@@ -18,7 +18,8 @@ Twist random_twist(std::mt19937& rng, double theta) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::Vector3d k(n(rng), n(rng), n(rng)), p(n(rng), n(rng), n(rng));
   Twist xi;
-  xi << theta * k.normalized(), p.normalized();
+  xi.head<3>() = theta * k.normalized();
+  xi.tail<3>() = p.normalized();
   return xi;
 }
 

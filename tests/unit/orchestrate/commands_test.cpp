@@ -25,7 +25,7 @@ TEST(Commands, EveryProcessGetsItsOwnOptions) {
     phases { name: "delayed" kind: TRACK processes { controller { start_delay_s: 0.2 rate_hz: 50 latency_s: 0.01 }
              physics { launch { extra_args: ["--verbose"] } } } })",
                                 "s", dir.path.string());
-  const auto train = phase_commands(s, s.phases(0), {"/bin", "/r/training", 17, "", ""});
+  const auto train = phase_commands(s, s.phases(0), {"/bin", "/r/training", 17, "", "", ""});
   ASSERT_EQ(train.size(), 4u);
   EXPECT_EQ(train[0].argv[0], "/bin/softloop-physics");
   // every phase is recorded by default, into its folder; physics and sensing report their counters
@@ -44,7 +44,7 @@ TEST(Commands, EveryProcessGetsItsOwnOptions) {
   EXPECT_EQ(arg_after(train[2].argv, "--out"), "/r/training/models");
   EXPECT_EQ(train[2].log_path, "/r/training/trainer.log");
 
-  const auto track = phase_commands(s, s.phases(1), {"/bin", "/r/delayed", 17, "/m", "/m/data.pb"});
+  const auto track = phase_commands(s, s.phases(1), {"/bin", "/r/delayed", 17, "/m", "/m/data.pb", ""});
   ASSERT_EQ(track.size(), 5u);
   EXPECT_EQ(arg_after(track[0].argv, "--participants"), "sensing,planner,controller");
   EXPECT_EQ(track[0].argv.back(), "--verbose");
@@ -70,9 +70,9 @@ TEST(Commands, APayloadPhaseRunsThePlantFromItsModelFile) {
     phases { name: "training" kind: TRAIN }
     phases { name: "payload" kind: TRACK processes { physics { model_file: "octopus-1section-payload.pbtxt" } } })",
                                 "s", configs);
-  const auto train = phase_commands(s, s.phases(0), {"/bin", "/r/training", 17, "", ""});
+  const auto train = phase_commands(s, s.phases(0), {"/bin", "/r/training", 17, "", "", ""});
   EXPECT_EQ(arg_after(train[0].argv, "--model"), configs + "octopus-1section.pbtxt");
-  const auto track = phase_commands(s, s.phases(1), {"/bin", "/r/payload", 17, "/m", "/m/data.pb"});
+  const auto track = phase_commands(s, s.phases(1), {"/bin", "/r/payload", 17, "/m", "/m/data.pb", ""});
   EXPECT_EQ(arg_after(track[0].argv, "--model"), configs + "octopus-1section-payload.pbtxt");  // the plant
   EXPECT_EQ(arg_after(track[3].argv, "--robot-model"), configs + "octopus-1section.pbtxt");   // tendon ranges
 }
@@ -85,9 +85,9 @@ TEST(Commands, ThePhysicsGetsItsCommandLossPolicyOnlyWhenTheScenarioSetsIt) {
     phases { name: "training" kind: TRAIN }
     phases { name: "relaxed" kind: TRACK processes { physics { on_command_loss: RELAX relax_after_s: 0.25 } } })",
                                 "s", dir.path.string());
-  const auto train = phase_commands(s, s.phases(0), {"/bin", "/r/training", 17, "", ""});
+  const auto train = phase_commands(s, s.phases(0), {"/bin", "/r/training", 17, "", "", ""});
   EXPECT_EQ(arg_after(train[0].argv, "--on-command-loss"), "<absent>");
-  const auto track = phase_commands(s, s.phases(1), {"/bin", "/r/relaxed", 17, "/m", "/m/data.pb"});
+  const auto track = phase_commands(s, s.phases(1), {"/bin", "/r/relaxed", 17, "/m", "/m/data.pb", ""});
   EXPECT_EQ(arg_after(track[0].argv, "--on-command-loss"), "relax");
   EXPECT_EQ(arg_after(track[0].argv, "--relax-after"), "0.25");
 }
@@ -102,13 +102,13 @@ TEST(Commands, EachLawGetsTheModelItRunsOnAndItsOptions) {
     phases { name: "i2" kind: TRACK processes { controller { law: "inverse2" max_target_step_m: 0.001 } } }
     phases { name: "int" kind: TRACK processes { controller { law: "integral" integral_gain: 4 } } })",
                                 "s", dir.path.string());
-  const auto mpc = phase_commands(s, s.phases(1), {"/bin", "/r/mpc", 17, "/m", "/m/data.pb"});
+  const auto mpc = phase_commands(s, s.phases(1), {"/bin", "/r/mpc", 17, "/m", "/m/data.pb", ""});
   EXPECT_EQ(arg_after(mpc[3].argv, "--model"), "/m/forward2.pb");
   EXPECT_EQ(arg_after(mpc[3].argv, "--mpc-horizon"), "12");
-  const auto i2 = phase_commands(s, s.phases(2), {"/bin", "/r/i2", 17, "/m", "/m/data.pb"});
+  const auto i2 = phase_commands(s, s.phases(2), {"/bin", "/r/i2", 17, "/m", "/m/data.pb", ""});
   EXPECT_EQ(arg_after(i2[3].argv, "--model"), "/m/inverse2.pb");
   EXPECT_EQ(arg_after(i2[3].argv, "--max-target-step"), "0.001");
-  const auto in = phase_commands(s, s.phases(3), {"/bin", "/r/int", 17, "/m", "/m/data.pb"});
+  const auto in = phase_commands(s, s.phases(3), {"/bin", "/r/int", 17, "/m", "/m/data.pb", ""});
   EXPECT_EQ(arg_after(in[3].argv, "--model"), "/m/inverse.pb");
   EXPECT_EQ(arg_after(in[3].argv, "--integral-gain"), "4");
   try {
@@ -139,7 +139,7 @@ TEST(Commands, RecordFalseStartsNoRecorder) {
                                    phases { name: "training" kind: TRAIN })",
                                 "s", dir.path.string());
   EXPECT_FALSE(records(s));
-  const auto train = phase_commands(s, s.phases(0), {"/bin", "/r/training", 17, "", ""});
+  const auto train = phase_commands(s, s.phases(0), {"/bin", "/r/training", 17, "", "", ""});
   ASSERT_EQ(train.size(), 3u);
   for (const auto& p : train) EXPECT_NE(p.name, "recorder");
 }
