@@ -21,7 +21,7 @@ option(SOFTLOOP_FUZZ "Build tests/fuzz as libFuzzer targets (clang; deploy/fuzz.
 
 # Warnings for the project's own code; generated code gets none (see idl/).
 set(SOFTLOOP_WARNINGS -Wall -Wextra -Wpedantic)
-# AVX2 and FMA (Intel since 2013, AMD since 2015) train the learned models about 4x faster than the compiler's
+# AVX2 and FMA (Intel since 2013, AMD since 2015) train the learned models 2x faster than the compiler's
 # default SSE2 (Eigen's products, README "Learning"); results differ between the two in the last digits.
 set(softloop_arch_flags "")
 if(SOFTLOOP_ARCH STREQUAL "auto")
