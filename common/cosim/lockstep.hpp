@@ -28,7 +28,10 @@
 //  The last Clock has end_of_run = true (t_K = duration): nobody acts on it; participants finish.
 // Data from participants of the same or a higher stage is counted through the roster counts of the Clock
 // (their output of earlier steps): a stage-2 controller learns that way how many ModelUpdates a stage-2
-// trainer has sent.
+// trainer has sent, and takes the trainer's step-k update at step k+1. That needs the topic's samples in one
+// order: a topic that a participant of the reader's own stage publishes beside another writer can interleave
+// differently from run to run (no shipped process set has one: TendonCommand's several writers are read by the
+// physics only).
 
 #include <map>
 #include <optional>
