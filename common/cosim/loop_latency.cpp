@@ -26,7 +26,12 @@ void LoopLatency::on_command(SimTime measurement_time, WallTime wall) {
 LatencySummary LoopLatency::summary() const {
   std::lock_guard lock(mutex_);
   const app::Percentiles p = app::percentiles(latencies_us_);
-  return {p.count, p.p50, p.p99, p.max};
+  LatencySummary s{p.count, p.p50, p.p99, p.max, {}};
+  for (const double l : latencies_us_) {
+    const auto bin = std::lower_bound(kLatencyBinEdgesUs.begin(), kLatencyBinEdgesUs.end(), l);
+    ++s.histogram[static_cast<std::size_t>(bin - kLatencyBinEdgesUs.begin())];
+  }
+  return s;
 }
 
 }  // namespace softloop::cosim

@@ -19,6 +19,7 @@
 
 #include "app/atomic_file.hpp"
 #include "app/shutdown.hpp"
+#include "cosim/loop_latency.hpp"
 #include "orchestrate/commands.hpp"
 #include "orchestrate/domain.hpp"
 #include "orchestrate/progress_line.hpp"
@@ -304,6 +305,11 @@ run_summary::PhaseSummary phase_summary(const PhaseResult& r) {
       l.set_p50(counter(c, "loop_latency_p50_ns") / 1e3);
       l.set_p99(counter(c, "loop_latency_p99_ns") / 1e3);
       l.set_max(counter(c, "loop_latency_max_ns") / 1e3);
+      for (std::size_t i = 0; i <= cosim::kLatencyBinEdgesUs.size(); ++i) {
+        run_summary::LatencyBin& b = *l.add_histogram();
+        if (i < cosim::kLatencyBinEdgesUs.size()) b.set_upper_us(cosim::kLatencyBinEdgesUs[i]);
+        b.set_count(static_cast<std::uint64_t>(counter(c, cosim::latency_bin_counter(i).c_str())));
+      }
       scenario::ProcessReport floor;
       if (!r.floor_report.empty() && google::protobuf::util::JsonStringToMessage(r.floor_report, &floor).ok()) {
         l.set_floor_one_way(counter(floor.counters(), "one_way_p50_ns") / 1e3);

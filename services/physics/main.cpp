@@ -3,6 +3,7 @@
 // (cosim/clock_master.hpp).
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -153,8 +154,8 @@ int main(int argc, char** argv) {
                    plant.states_outside_domain(), c.states);
     const cosim::LatencySummary lat = master.loop_latency();
     const auto ns = [](double us) { return static_cast<std::int64_t>(std::llround(us * 1e3)); };
-    app::write_report(report_path, "physics",
-                      {{"steps", static_cast<std::int64_t>(c.steps)}, {"states_published", static_cast<std::int64_t>(c.states)},
+    std::map<std::string, std::int64_t> counters{
+                       {"steps", static_cast<std::int64_t>(c.steps)}, {"states_published", static_cast<std::int64_t>(c.states)},
                        {"commands_received", static_cast<std::int64_t>(c.commands_received)},
                        {"commands_rejected", static_cast<std::int64_t>(c.commands_rejected)},
                        {"commands_clamped", static_cast<std::int64_t>(c.commands_clamped)},
@@ -169,8 +170,13 @@ int main(int argc, char** argv) {
                        {"loop_ns", ns(c.loop_seconds * 1e6)},
                        {"loop_latency_samples", static_cast<std::int64_t>(lat.samples)},
                        {"loop_latency_p50_ns", ns(lat.p50_us)}, {"loop_latency_p99_ns", ns(lat.p99_us)},
-                       {"loop_latency_max_ns", ns(lat.max_us)}},
-                      cosim::to_seconds(master.sim_time()));
+                       {"loop_latency_max_ns", ns(lat.max_us)}};
+    if (lat.samples > 0) {
+      for (std::size_t i = 0; i < lat.histogram.size(); ++i) {
+        counters[cosim::latency_bin_counter(i)] = static_cast<std::int64_t>(lat.histogram[i]);
+      }
+    }
+    app::write_report(report_path, "physics", counters, cosim::to_seconds(master.sim_time()));
     return cosim::exit_code(r);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

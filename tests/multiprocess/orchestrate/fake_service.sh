@@ -27,7 +27,12 @@ finish() {
   exit 0
 }
 case $behave in
-  physics) [ -n "$progress" ] && echo 0.5 >"$progress"; sleep 0.5; exit 0 ;;
+  physics)  # a report with a loop latency as a real-time physics writes it: 5 commands, 2 within 10 us, 3 within 200 us
+    [ -n "$progress" ] && echo 0.5 >"$progress"; sleep 0.5
+    [ -n "$report" ] && echo '{"process": "physics", "counters": {"steps": "7", "loop_latency_samples": "5",
+      "loop_latency_p50_ns": "150000", "loop_latency_p99_ns": "180000", "loop_latency_max_ns": "180000",
+      "loop_latency_le_10us": "2", "loop_latency_le_200us": "3"}}' >"$report"
+    exit 0 ;;
   trainer) sleep 0.2; mkdir -p "$out"; for k in forward1 forward2 inverse inverse2; do echo $k >"$out/$k.pb"; done; echo data >"$out/dataset.pb"; finish ;;
   crash) sleep 0.3; echo "fake: giving up" >&2; exit 3 ;;
   segv) sleep 0.3; kill -SEGV $$ ;;

@@ -51,6 +51,12 @@ assert c["processes"]["planner"]["report"]["counters"]["steps"] == "7", c["proce
 assert c["processes"]["controller"]["stopped_by_run"] is True
 assert s["training"]["models"].endswith("training/models")
 assert s["wall_seconds"] > 0 and "real_time_factor" in c
+# the physics' loop latency, its histogram in 1-2-5 bins up to 100 ms and one above
+l = c["latency_us"]
+assert l["samples"] == "5" and l["p50"] == 150 and l["max"] == 180, l
+h = l["histogram"]
+assert [b.get("upper_us") for b in h] == [10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000, 50000, 100000, None], h
+assert [int(b.get("count", 0)) for b in h] == [2, 0, 0, 0, 3] + [0] * 9, h
 EOP
     grep -q -- "--model $dir/results/training/models/inverse.pb" <(run --scenario "$dir/s.pbtxt" --print-commands) \
       || fail "the controller does not get the trained model"

@@ -47,5 +47,29 @@ TEST(LoopLatency, PercentilesAreNearestRank) {
   EXPECT_DOUBLE_EQ(s.max_us, 200.0);
 }
 
+// Bins of 1-2-5 steps: (0, 10], (10, 20], ... (50 ms, 100 ms], then above; an edge belongs to the bin it closes.
+TEST(LoopLatency, TheHistogramBinsEverySampleByItsUpperEdge) {
+  LoopLatency l;
+  const LoopLatency::WallTime w0{};
+  l.on_state(0, w0);
+  for (const int us : {5, 10, 11, 150, 200, 201, 99'999, 100'000, 100'001, 2'000'000}) {
+    l.on_command(0, w0 + microseconds(us));
+  }
+  const LatencySummary s = l.summary();
+  ASSERT_EQ(s.histogram.size(), kLatencyBinEdgesUs.size() + 1);
+  EXPECT_EQ(s.histogram[0], 2u);   // 5, 10 us: <= 10 us
+  EXPECT_EQ(s.histogram[1], 1u);   // 11 us: <= 20 us
+  EXPECT_EQ(s.histogram[4], 2u);   // 150, 200 us: <= 200 us
+  EXPECT_EQ(s.histogram[5], 1u);   // 201 us: <= 500 us
+  EXPECT_EQ(s.histogram[12], 2u);  // 99.999, 100 ms: <= 100 ms
+  EXPECT_EQ(s.histogram[13], 2u);  // above 100 ms
+  std::uint64_t total = 0;
+  for (const auto n : s.histogram) total += n;
+  EXPECT_EQ(total, s.samples);
+  EXPECT_EQ(latency_bin_counter(0), "loop_latency_le_10us");
+  EXPECT_EQ(latency_bin_counter(12), "loop_latency_le_100000us");
+  EXPECT_EQ(latency_bin_counter(13), "loop_latency_above_100000us");
+}
+
 }  // namespace
 }  // namespace softloop::cosim
