@@ -396,119 +396,105 @@ class SlowClock final : public Transport {
   std::chrono::milliseconds delay_;
 };
 
+// What a reader took at each of its steps while a writer published one sample stamped t_k at every step k (a
+// PoseMeasurement or a Setpoint, the writer's first output), over 30 macro steps of 10 ms.
+struct Taken {
+  std::vector<SimTime> step_times;            // t_k of each reader step
+  std::vector<std::vector<SimTime>> stamps;   // per reader step: the stamps of the samples it took
+};
+
+Taken run_writer_and_reader(std::unique_ptr<Transport> writer_transport, const ParticipantOptions& writer,
+                            std::unique_ptr<Transport> reader_transport, const ParticipantOptions& reader,
+                            std::unique_ptr<Transport> physics_transport) {
+  MasterOptions mo;
+  mo.participants = {writer.name, reader.name};
+  mo.duration_ns = 300'000'000;
+  testing::LagPlant plant;
+  Taken taken;
+  std::thread reading([&] {
+    LockstepParticipant p(std::move(reader_transport), reader);
+    const RunResult r = p.run(
+        [&](const StepInputs& in, StepOutputs&) {
+          taken.step_times.push_back(in.t);
+          auto& stamps = taken.stamps.emplace_back();
+          for (const auto& m : in.poses) stamps.push_back(m.delivery_time_ns);
+          for (const auto& m : in.setpoints) stamps.push_back(m.sim_time_ns);
+        },
+        nullptr);
+    EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
+  });
+  std::thread writing([&] {
+    LockstepParticipant p(std::move(writer_transport), writer);
+    const RunResult r = p.run(
+        [&](const StepInputs& in, StepOutputs& out) {
+          if (writer.outputs.front() == DataTopic::pose_measurement) {
+            PoseMeasurement m;
+            m.sample_time_ns = in.t;
+            m.delivery_time_ns = in.t;
+            out.publish(m);
+          } else {
+            Setpoint m;
+            m.sim_time_ns = in.t;
+            out.publish(m);
+          }
+        },
+        nullptr);
+    EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
+  });
+  {
+    ClockMaster master(std::move(physics_transport), mo);
+    const RunResult r = master.run(plant, nullptr);
+    EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
+  }
+  reading.join();
+  writing.join();
+  return taken;
+}
+
+// At step k the reader took exactly the writer's sample of step k-1.
+void expect_the_step_before(const Taken& taken, const std::string& label) {
+  ASSERT_EQ(taken.step_times.size(), 30u) << label;
+  EXPECT_TRUE(taken.stamps[0].empty()) << label;
+  for (std::size_t k = 1; k < taken.stamps.size(); ++k) {
+    ASSERT_EQ(taken.stamps[k].size(), 1u) << label << ", step " << k;
+    EXPECT_EQ(taken.stamps[k][0], taken.step_times[k - 1]) << label << ", step " << k;
+  }
+}
+
 // A lower stage that reads a higher stage's output sees, at step k, only what was published before step k: it
 // takes only the samples the step counts (cosim/lockstep.hpp, rule 2), however late it gets the Clock.
 TEST(LockstepRunStages, ALowerStageReaderNeverSeesTheOutputOfTheStepItIsActingOn) {
   InMemoryBus bus;
   auto sensor_transport = bus.connect("sensor");  // subscribed first: gets each Clock before the planner
   auto planner_transport = std::make_unique<SlowClock>(bus.connect("planner"), 3ms);
-  MasterOptions mo;
-  mo.participants = {"planner", "sensor"};
-  mo.duration_ns = 300'000'000;
-  testing::LagPlant plant;
-  std::vector<std::vector<SimTime>> seen;  // per planner step: delivery times of the poses it received
-  std::vector<SimTime> step_times;
-  std::thread planner([&] {
-    ParticipantOptions o;
-    o.name = "planner";
-    o.stage = 0;
-    o.inputs = {DataTopic::pose_measurement};
-    o.outputs = {DataTopic::setpoint};
-    LockstepParticipant p(std::move(planner_transport), o);
-    const RunResult r = p.run(
-        [&](const StepInputs& in, StepOutputs&) {
-          step_times.push_back(in.t);
-          seen.emplace_back();
-          for (const auto& m : in.poses) seen.back().push_back(m.delivery_time_ns);
-        },
-        nullptr);
-    EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
-  });
-  std::thread sensor([&] {
-    LockstepParticipant p(std::move(sensor_transport), sensor_options(5000ms));
-    const RunResult r = p.run(
-        [&](const StepInputs& in, StepOutputs& out) {
-          PoseMeasurement m;
-          m.sample_time_ns = in.t;
-          m.delivery_time_ns = in.t;
-          out.publish(m);
-        },
-        nullptr);
-    EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
-  });
-  {
-    ClockMaster master(bus.connect("physics"), mo);
-    const RunResult r = master.run(plant, nullptr);
-    EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
-  }
-  planner.join();
-  sensor.join();
-  ASSERT_EQ(step_times.size(), 30u);
-  EXPECT_TRUE(seen[0].empty());
-  for (std::size_t k = 1; k < seen.size(); ++k) {
-    // exactly the sensor's pose of step k-1
-    ASSERT_EQ(seen[k].size(), 1u) << "step " << k;
-    EXPECT_EQ(seen[k][0], step_times[k - 1]) << "step " << k;
-  }
+  ParticipantOptions planner;
+  planner.name = "planner";
+  planner.stage = 0;
+  planner.inputs = {DataTopic::pose_measurement};
+  planner.outputs = {DataTopic::setpoint};
+  expect_the_step_before(run_writer_and_reader(std::move(sensor_transport), sensor_options(5000ms),
+                                               std::move(planner_transport), planner, bus.connect("physics")),
+                         "planner");
 }
 
 // The same for a reader of the same stage (the controller reading the trainer's ModelUpdates): at step k it sees
 // exactly the writer's output up to step k-1, though the writer may act on step k before the reader gets the
 // Clock (samples delivered in a random order across publishers, 8 seeds).
 TEST(LockstepRunStages, ASameStageReaderSeesTheOutputOfTheStepBefore) {
+  ParticipantOptions writer, reader;
+  writer.name = "writer";
+  writer.stage = 2;
+  writer.outputs = {DataTopic::setpoint};
+  reader.name = "reader";
+  reader.stage = 2;
+  reader.inputs = {DataTopic::setpoint};
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     InMemoryBus bus(seed);
     auto writer_transport = bus.connect("writer");
     auto reader_transport = bus.connect("reader");
-    MasterOptions mo;
-    mo.participants = {"writer", "reader"};
-    mo.duration_ns = 300'000'000;
-    testing::LagPlant plant;
-    std::vector<std::vector<SimTime>> seen;  // per reader step: times of the setpoints it received
-    std::vector<SimTime> step_times;
-    std::thread reader([&] {
-      ParticipantOptions o;
-      o.name = "reader";
-      o.stage = 2;
-      o.inputs = {DataTopic::setpoint};
-      LockstepParticipant p(std::move(reader_transport), o);
-      const RunResult r = p.run(
-          [&](const StepInputs& in, StepOutputs&) {
-            step_times.push_back(in.t);
-            seen.emplace_back();
-            for (const auto& m : in.setpoints) seen.back().push_back(m.sim_time_ns);
-          },
-          nullptr);
-      EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
-    });
-    std::thread writer([&] {
-      ParticipantOptions o;
-      o.name = "writer";
-      o.stage = 2;
-      o.outputs = {DataTopic::setpoint};
-      LockstepParticipant p(std::move(writer_transport), o);
-      const RunResult r = p.run(
-          [&](const StepInputs& in, StepOutputs& out) {
-            Setpoint s;
-            s.sim_time_ns = in.t;
-            out.publish(s);
-          },
-          nullptr);
-      EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
-    });
-    {
-      ClockMaster master(bus.connect("physics"), mo);
-      const RunResult r = master.run(plant, nullptr);
-      EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
-    }
-    reader.join();
-    writer.join();
-    ASSERT_EQ(step_times.size(), 30u) << "seed " << seed;
-    EXPECT_TRUE(seen[0].empty()) << "seed " << seed;
-    for (std::size_t k = 1; k < seen.size(); ++k) {
-      ASSERT_EQ(seen[k].size(), 1u) << "seed " << seed << ", step " << k;
-      EXPECT_EQ(seen[k][0], step_times[k - 1]) << "seed " << seed << ", step " << k;
-    }
+    expect_the_step_before(run_writer_and_reader(std::move(writer_transport), writer, std::move(reader_transport),
+                                                 reader, bus.connect("physics")),
+                           "seed " + std::to_string(seed));
   }
 }
 
