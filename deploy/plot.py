@@ -11,6 +11,7 @@ and, over all phases, RESULTS_DIR/tracking_error.png: the error of every phase o
 """
 import csv
 import math
+import multiprocessing
 import os
 import sys
 
@@ -97,12 +98,15 @@ def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
     results, phases = sys.argv[1], sys.argv[2:]
-    fig, ax = plt.subplots(figsize=(8, 3.5))
-    for name in phases:
-        folder = os.path.join(results, name)
+    folders = [os.path.join(results, name) for name in phases]
+    for folder in folders:
         if not os.path.exists(os.path.join(folder, "tracking.csv")):
             sys.exit(f"plot.py: {folder}/tracking.csv: no such file")
-        time, e, rms = plot_phase(folder, name)
+    # one phase per core (matplotlib draws on one)
+    with multiprocessing.get_context("fork").Pool(min(len(phases), os.cpu_count() or 1)) as pool:
+        curves = pool.starmap(plot_phase, zip(folders, phases))
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    for name, (time, e, rms) in zip(phases, curves):
         ax.plot(time, e, lw=1, label=f"{name} (RMS {rms:.2f} mm)")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("|x - x^d| [mm]")

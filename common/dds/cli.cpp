@@ -1,5 +1,8 @@
 #include "dds/cli.hpp"
 
+#include <chrono>
+#include <cmath>
+
 #include <CLI/CLI.hpp>
 
 namespace softloop::dds {
@@ -23,6 +26,13 @@ void add_service_options(CLI::App& cli, ServiceOptions& o) {
       ->check(CLI::ExistingDirectory);
   // the DDS content filter follows --robot-id (dds_transport.hpp, DomainOptions::robot_filter)
   cli.parse_complete_callback([&o] { o.domain.robot_filter = o.robot_id; });
+  cli.add_option_function<double>(
+         "--discovery-wait",
+         [&o](double s) { o.domain.discovery_wait = std::chrono::milliseconds(std::lround(s * 1000)); },
+         "[s] time on the domain before acting, to see an earlier process of this name and robot (which refuses "
+         "this one); 0 where nothing else can be on the domain (softloop-run's own domains)")
+      ->check(CLI::Range(0.0, 60.0))
+      ->default_str("0.5");
   cli.add_option("--timeout", o.timeout_s, "[s] wall time without progress before a lockstep run fails")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -164,7 +164,7 @@ std::vector<std::string> loaded_files;
 class DdsTransport final : public cosim::Transport {
  public:
   explicit DdsTransport(const DomainOptions& options)
-      : domain_id_(options.domain_id), robot_filter_(options.robot_filter) {
+      : domain_id_(options.domain_id), robot_filter_(options.robot_filter), discovery_wait_(options.discovery_wait) {
     if (options.domain_id < 0 || options.domain_id > 232) {
       throw std::runtime_error("--domain = " + std::to_string(options.domain_id) + ": must be in 0..232");
     }
@@ -260,7 +260,7 @@ class DdsTransport final : public cosim::Transport {
   }
 
   void on_peer_lost(LostHandler handler) override { book_.set_handler(std::move(handler)); }
-  std::chrono::milliseconds discovery_time() const override { return kDiscoveryTime; }
+  std::chrono::milliseconds discovery_time() const override { return discovery_wait_; }
 
   void set_deadline(cosim::Topic topic, std::chrono::nanoseconds period) override {
     const auto i = static_cast<std::size_t>(topic);
@@ -367,6 +367,7 @@ class DdsTransport final : public cosim::Transport {
 
   int domain_id_;
   std::string robot_filter_;
+  std::chrono::milliseconds discovery_wait_;
   std::string refusal_;  // appended to an endpoint creation error when DDS Security is on
   std::thread asserter_;
   std::mutex assert_mutex_;

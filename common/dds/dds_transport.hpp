@@ -10,6 +10,7 @@
 // Received samples that cannot be converted are counted (bad_samples()) and dropped; nothing throws out of a
 // DDS callback. close() deletes every entity and the participant, which releases the shared-memory segments.
 
+#include <chrono>
 #include <memory>
 #include <string>
 
@@ -25,6 +26,11 @@ struct DomainOptions {
   // Only this robot's samples are delivered: every reader reads a ContentFilteredTopic "robot_id = 'ID'", so that
   // DDS itself (the writer, where it can) drops the other robots' samples. Empty: every robot's samples.
   std::string robot_filter;
+  // Time on the domain before acting on the first Clock, to see an earlier process of the same name and robot (the
+  // later one is refused): the Status of the processes already running arrives within it (discovery over UDP
+  // loopback and the TRANSIENT_LOCAL history: tens of ms here, measured by ctest -R Duplicate). softloop-run,
+  // which reserves a domain no participant is on, passes 0 to the processes it starts there.
+  std::chrono::milliseconds discovery_wait{500};
 };
 
 // Throws std::runtime_error naming the domain, file or topic when Fast DDS refuses (bad domain id, unreadable

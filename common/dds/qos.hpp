@@ -31,10 +31,6 @@ namespace softloop::dds {
 
 inline constexpr std::chrono::milliseconds kLivelinessLease{1000};
 inline constexpr std::chrono::milliseconds kLivelinessAnnouncement{250};
-// Time after a participant's creation by which the Status of the processes already running on its domain has
-// arrived (discovery over UDP loopback and the TRANSIENT_LOCAL history: tens of ms here, measured by
-// ctest -R Duplicate): Transport::discovery_time().
-inline constexpr std::chrono::milliseconds kDiscoveryTime{500};
 // Participant (SPDP) announcements every 0.5 s instead of Fast DDS's 3 s: a process restarted after a kill -9 (on
 // the ports of the dead one) was at times found by some peers only at their next announcement, 3 s later.
 inline constexpr std::chrono::milliseconds kParticipantAnnouncement{500};

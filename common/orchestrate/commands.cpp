@@ -56,6 +56,7 @@ void common(std::vector<std::string>& a, const Scenario& s, const Launch& l, con
   const Time t = effective_time(s);
   a.insert(a.end(), {"--domain", std::to_string(ctx.domain), "--log-level", l.log_level(), "--timeout",
                      num(t.step_timeout_s())});
+  if (ctx.own_domain) a.insert(a.end(), {"--discovery-wait", "0"});
   security(a, ctx, identity);
 }
 

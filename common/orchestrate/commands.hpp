@@ -19,6 +19,8 @@ struct PhaseContext {
   std::string dataset_file;  // TRACK: babbling dataset for the planner's workspace
   std::string security_dir;  // DDS Security folder of deploy/security/make-security.sh (each process takes
                              // security_dir/<process>); empty: unsecured
+  bool own_domain = false;   // softloop-run chose and reserved the domain, with no participant on it: its
+                             // processes need not watch it for a duplicate first (--discovery-wait 0)
 };
 
 struct ProcessSpec {

@@ -50,6 +50,17 @@ std::string trained_dataset(const Scenario& s) {
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+// The recorder runs and nothing else does: the phase's samples are all written.
+bool only_recorder_left(const ProcessGroup& group) {
+  bool recorder = false;
+  for (const auto& p : group.statuses()) {
+    if (!p.running) continue;
+    if (p.name != "recorder") return false;
+    recorder = true;
+  }
+  return recorder;
+}
+
 struct PhaseResult {
   std::string name;
   PhaseKind kind = PHASE_KIND_UNSPECIFIED;
@@ -182,7 +193,9 @@ PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const Ph
                       " s after the simulation ended (time.finish_timeout_s = " +
                       std::to_string(time.finish_timeout_s()) + "); log " + p.log_path;
           }
-        } else if (since > 1.0) {
+        } else if (since > 1.0 || (p.name == "recorder" && only_recorder_left(group))) {
+          // the others end with the run's last Clock; the recorder, at once when they are gone (their writers
+          // waited for its acknowledgements before exiting, so it has every sample)
           group.terminate(p.name);
           terminated_at.emplace(p.name, Clock::now());
         }
@@ -224,8 +237,11 @@ PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const Ph
     r.error = "phase " + phase.name() + ": processes left running: " + r.leftover_processes.front();
   }
   // Fast DDS releases its segments on clean exit; give the kernel a moment to drop the last mappings.
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   r.leftover_shm = shm_leftovers(shm_before);
+  if (!r.leftover_shm.empty()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    r.leftover_shm = shm_leftovers(shm_before);
+  }
   if (!r.leftover_shm.empty() && r.error.empty()) {
     r.error = "phase " + phase.name() + ": left behind in /dev/shm: " + r.leftover_shm.front() + " (and " +
               std::to_string(r.leftover_shm.size() - 1) + " more)";
@@ -340,6 +356,7 @@ std::string print_commands(const Scenario& s, const RunOptions& o) {
   const unsigned domain = run_domain(s, o);
   for (const Phase& phase : s.phases()) {
     if (skipped(s, phase)) continue;
+    // run by hand, on a domain nobody reserved: the processes watch it for duplicates (own_domain false)
     PhaseContext ctx{o.bin_dir, (fs::path(results) / phase.name()).string(), domain, models_dir, dataset_file,
                      o.security_dir};
     for (const auto& spec : phase_commands(s, phase, ctx)) {
@@ -384,7 +401,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
     const std::string dir = (fs::path(results) / phase.name()).string();
     fs::remove_all(dir);
     fs::create_directories(dir);
-    PhaseContext ctx{o.bin_dir, dir, domain, models_dir, dataset_file, o.security_dir};
+    PhaseContext ctx{o.bin_dir, dir, domain, models_dir, dataset_file, o.security_dir, !s.has_domain()};
     {
       std::ostringstream line;
       line << "[" << i + 1 << "/" << s.phases_size() << "] " << phase.name() << ": " << to_string(phase.kind()) << ", "

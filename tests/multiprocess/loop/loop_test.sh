@@ -29,6 +29,18 @@ for phase in ("training", "closed_loop", "open_loop", "payload_closed_loop", "pa
         assert proc["exit_code"] == 0 and proc["signal"] == 0, (phase, name, proc["status"])
 n = s["closed_loop"]["samples"]
 assert n >= 600, f"only {n} tracking samples"
+# every phase recorded whole: each state and command its CSVs hold (the recorder is stopped once the others are gone)
+import os, sqlite3
+def rows(path):
+    return sum(1 for _ in open(path)) - 1
+for phase in s["phases"]:
+    p = s[phase]
+    con = sqlite3.connect(p["recording"])
+    count = dict(con.execute("SELECT t.name, COUNT(*) FROM messages m JOIN topics t ON t.id = m.topic_id GROUP BY t.name"))
+    folder = os.path.dirname(p["recording"])
+    assert count.get("softloop/RobotState") == rows(os.path.join(folder, "robot_state.csv")), (phase, count)
+    if os.path.exists(os.path.join(folder, "commands.csv")):
+        assert count.get("softloop/TendonCommand") == rows(os.path.join(folder, "commands.csv")), (phase, count)
 EOP
 # forward1 / forward2 of this training in free run on the paper's 1 N step (6 s, from rest under 1 N, as in the
 # learning study): a second of physics and two evaluations.

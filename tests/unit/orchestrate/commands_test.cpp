@@ -46,6 +46,13 @@ TEST(Commands, EveryProcessGetsItsOwnOptions) {
 
   const auto track = phase_commands(s, s.phases(1), {"/bin", "/r/delayed", 17, "/m", "/m/data.pb", ""});
   ASSERT_EQ(track.size(), 5u);
+  // on a domain nobody reserved each service watches for a duplicate of itself first (its default wait); on one
+  // softloop-run reserved, it does not
+  for (const auto& p : track) EXPECT_EQ(arg_after(p.argv, "--discovery-wait"), "<absent>") << p.name;
+  const auto owned = phase_commands(s, s.phases(1), {"/bin", "/r/delayed", 17, "/m", "/m/data.pb", "", true});
+  for (const auto& p : owned) {
+    EXPECT_EQ(arg_after(p.argv, "--discovery-wait"), p.name == "recorder" ? "<absent>" : "0") << p.name;
+  }
   EXPECT_EQ(arg_after(track[0].argv, "--participants"), "sensing,planner,controller");
   EXPECT_EQ(track[0].argv.back(), "--verbose");
   EXPECT_EQ(arg_after(track[2].argv, "--workspace"), "/m/data.pb");
