@@ -195,7 +195,7 @@ PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const Ph
           }
         } else if (since > 1.0 || (p.name == "recorder" && only_recorder_left(group))) {
           // the others end with the run's last Clock; the recorder, at once when they are gone (their writers
-          // waited for its acknowledgements before exiting, so it has every sample)
+          // waited for its acknowledgements before exiting, and it takes what is still arriving before it closes)
           group.terminate(p.name);
           terminated_at.emplace(p.name, Clock::now());
         }

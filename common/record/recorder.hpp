@@ -3,8 +3,9 @@
 // soon as a writer and its type are known (reliable keep-all when the writers allow it), and stores every sample
 // with its writer GUID, sequence number and timestamps in the Store, in transactions of at most `commit_period`
 // or `commit_max` samples. Gaps in a writer's sequence numbers are stored and counted (record/gaps.hpp). On stop
-// (stop_requested(), or `duration_s`) the readers are deleted first, then what they delivered is committed: a
-// recording stopped by SIGINT/SIGTERM is complete up to that moment.
+// (stop_requested(), or `duration_s`) it first takes what is still arriving (until nothing has for 50 ms, at most
+// 1 s: a stop often comes just after the writers left), then deletes the readers and commits what they delivered:
+// a recording stopped by SIGINT/SIGTERM is complete up to that moment.
 
 #include <chrono>
 #include <functional>
