@@ -323,26 +323,71 @@ std::optional<RunResult> LockstepParticipant::check_clock(const Clock& clock) {
   return std::nullopt;
 }
 
-// Lockstep: the StepAcks of the lower stages and every input sample they announce for this step
-std::optional<RunResult> LockstepParticipant::await_inputs(const Clock& clock,
-                                                           const std::function<bool()>& stop_requested) {
-  std::vector<std::string> missing;
+// Rule 2 (requires inbox_.mutex): every upstream StepAck(k) is in and every input sample they announce, or a peer
+// failed (=> failure). Fills what is missing, for the messages.
+bool LockstepParticipant::inputs_complete(const Clock& clock, InputWait& w) const {
+  w.failure = peer_failure();
+  if (w.failure) return true;
+  w.missing = missing_acks(clock, inbox_.acks, options_.stage, inputs_, outputs_);
+  if (!w.missing.empty()) return false;
+  w.required = required_counts(clock, inbox_.acks, options_.stage, inputs_, outputs_);
+  w.received = inbox_.received;
+  for (const DataTopic x : options_.inputs) {
+    const auto i = static_cast<std::size_t>(x);
+    if (w.received[i] < w.required[i]) return false;
+  }
+  return true;
+}
+
+// Real time: the upstream's samples of this instant (stamped t_k), for at most half a step of wall time (h / 2F),
+// so that a participant answers the measurement of this instant rather than the one before; a late upstream, or
+// one not due at t_k, delays it at most that long, and it then acts on what has arrived
+// (HealthCounters::inputs_late). No StepAcks in real time: they would add a delivery per participant and step.
+std::optional<RunResult> LockstepParticipant::await_inputs_briefly(const Clock& clock,
+                                                                   const std::function<bool()>& stop_requested) {
+  const double f = clock.real_time_factor;
+  if (!(std::isfinite(f) && f >= kMinRealTimeFactor) || clock.step_ns <= 0) return std::nullopt;
+  const TopicMask awaited = upstream_inputs(clock);
+  if (awaited == 0) return std::nullopt;
+  const auto bound = std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(clock.step_ns) / (2 * f)));
   std::optional<std::string> failure;
-  TopicCounts required{};
-  TopicCounts received{};
-  const auto inputs_complete = [&] {
+  const auto arrived = [&] {
     failure = peer_failure();
     if (failure) return true;
-    missing = missing_acks(clock, inbox_.acks, options_.stage, inputs_, outputs_);
-    if (!missing.empty()) return false;
-    required = required_counts(clock, inbox_.acks, options_.stage, inputs_, outputs_);
-    received = inbox_.received;
     for (const DataTopic x : options_.inputs) {
-      const auto i = static_cast<std::size_t>(x);
-      if (received[i] < required[i]) return false;
+      if ((awaited & mask_of(x)) == 0) continue;
+      const auto& queue = inbox_.data[static_cast<std::size_t>(x)];
+      if (std::ranges::none_of(queue, [&](const Received& r) { return stamp_of(r.message) == clock.sim_time_ns; })) {
+        return false;
+      }
     }
     return true;
   };
+  switch (wait_on(inbox_, arrived, steady_clock::now() + bound, options_.heartbeat, nullptr, stop_requested)) {
+    case WaitEnd::stop: return stopped(clock.step);
+    case WaitEnd::timeout: ++health_.inputs_late; break;
+    case WaitEnd::ready: break;
+  }
+  if (failure) return end_because(*failure);
+  return std::nullopt;
+}
+
+// The input topics that a roster participant acting before this one within a step publishes (rule 2).
+TopicMask LockstepParticipant::upstream_inputs(const Clock& clock) const {
+  const TopicMask shared = shared_outputs(clock.roster);
+  TopicMask m = 0;
+  for (const RosterEntry& q : clock.roster) {
+    if (q.name != options_.name && is_upstream(q, options_.stage, inputs_, outputs_, shared)) m |= q.outputs & inputs_;
+  }
+  return m;
+}
+
+// Lockstep: the StepAcks of the lower stages and every input sample they announce for this step
+std::optional<RunResult> LockstepParticipant::await_inputs(const Clock& clock,
+                                                           const std::function<bool()>& stop_requested) {
+  InputWait w;
+  auto& [missing, failure, required, received] = w;
+  const auto inputs_complete = [&] { return this->inputs_complete(clock, w); };
   switch (wait_on(inbox_, inputs_complete, steady_clock::now() + options_.timeout, options_.heartbeat,
                   [this] { publish_status(state_, ""); }, stop_requested)) {
     case WaitEnd::stop: return stopped(clock.step);
@@ -453,6 +498,8 @@ RunResult LockstepParticipant::run(const StepFunction& on_step, const std::funct
     roster_clock_ = clock;
     if (clock.lockstep) {
       if (auto r = await_inputs(clock, stop_requested)) return *r;     // lower stages' acks and samples of step k
+    } else {
+      if (auto r = await_inputs_briefly(clock, stop_requested)) return *r;  // the same, within half a step
     }
     if (auto r = act(clock, on_step)) return *r;                       // inputs at <= t_k => on_step => outputs
     if (auto r = acknowledge(clock)) return *r;                        // => StepAck of step k

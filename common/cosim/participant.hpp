@@ -22,7 +22,8 @@
 // upstream and until every input of step k is in (see cosim/lockstep.hpp),
 // calls on_step with every input stamped <= t_k that it has not seen yet, publishes what on_step published,
 // then StepAck(k) with the cumulative counts (the caller never counts). In real-time mode (Clock.lockstep
-// false) it acts on the newest Clock and on whatever has arrived, without waiting and without acks.
+// false) it acts on the newest Clock, without acks: it waits for its upstream's samples stamped t_k, for at most
+// half a step of wall time, then acts on whatever has arrived.
 //
 // run() returns, never throws:
 //   finished - the physics ended the run (Clock.end_of_run); Status finished was published;
@@ -79,6 +80,7 @@ struct HealthCounters {
   std::uint64_t deadline_misses = 0;    // [-] real time: Clocks skipped because the participant was late
   std::uint64_t dds_deadline_missed = 0;  // [-] real time: DDS deadline misses (Clock read, periodic outputs)
   std::uint64_t peers_lost = 0;         // [-] other participants seen dying (liveliness) or stopping
+  std::uint64_t inputs_late = 0;        // [-] real time: steps acted on before the upstream's inputs of the step
 };
 
 // The inputs of one call of the step function. Each vector holds the samples received since the previous
@@ -159,6 +161,13 @@ class LockstepParticipant {
   void watch_peers();
   void set_deadlines(const Clock& clock);
   StepInputs take_inputs(const Clock& clock, SimTime due_time);
+  struct InputWait {
+    std::vector<std::string> missing;  // upstream participants without StepAck(k)
+    std::optional<std::string> failure;
+    TopicCounts required{}, received{};
+  };
+  bool inputs_complete(const Clock& clock, InputWait& w) const;  // requires inbox_.mutex
+  TopicMask upstream_inputs(const Clock& clock) const;
   RunResult fail(std::string message, std::uint64_t steps);
   RunResult stopped(std::uint64_t step);
 
@@ -166,6 +175,7 @@ class LockstepParticipant {
   std::optional<RunResult> await_clock(const std::function<bool()>& stop_requested, Clock& clock);
   std::optional<RunResult> check_clock(const Clock& clock);
   std::optional<RunResult> await_inputs(const Clock& clock, const std::function<bool()>& stop_requested);
+  std::optional<RunResult> await_inputs_briefly(const Clock& clock, const std::function<bool()>& stop_requested);
   std::optional<RunResult> act(const Clock& clock, const StepFunction& on_step);
   std::optional<RunResult> acknowledge(const Clock& clock);
 

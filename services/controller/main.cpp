@@ -131,7 +131,8 @@ int main(int argc, char** argv) {
                                {"commands_published", node.counters().commands_published},
                                {"model_updates_refused", node.counters().model_updates_refused},
                                {"dds_deadline_missed", static_cast<std::int64_t>(participant.health().dds_deadline_missed)},
-                               {"peers_lost", static_cast<std::int64_t>(participant.health().peers_lost)}},
+                               {"peers_lost", static_cast<std::int64_t>(participant.health().peers_lost)},
+                               {"inputs_late", static_cast<std::int64_t>(participant.health().inputs_late)}},
                               t_s);
     spdlog::info("{} control steps ({} clamped, {} without measurement), {} commands published", c.control, c.clamped,
                  c.no_measurement + c.lost_hold + c.lost_relax, node.counters().commands_published);
