@@ -13,6 +13,12 @@
 // PoseMeasurement.sample_time_ns and TendonCommand.sim_time_ns carry the stamp), and each process's CPU time
 // within the window (getrusage). 2R participants on one domain: participant ids above ~120 take ports of the next
 // domain (7400 + 250 d + 10 + 2 id), so reserve two adjacent domains and give the first for R > 55.
+// Discovery: simple (multicast) by default; with --discovery-server HOST:PORT (softloop-discovery, started beforehand
+// with --domain the same) the option sets ROS_DISCOVERY_SERVER, as the compose bridge profile does, and Fast DDS makes
+// every participant of both processes a client of that server (dds/discovery_server.hpp), announcing itself to the
+// server instead of to every other participant. An inherited ROS_DISCOVERY_SERVER acts the same way; the JSON's
+// "discovery" names the one used. Matching is measured too: from the fork, when both processes had created their
+// participants (created_s) and when the last robot's stream delivered its first sample, any seq (all_matched_s).
 // Last stdout line: JSON. --check: exit 1 unless every sample of the window
 // arrived and none crossed over (the smoke test; deadlines are counted, not checked, on a shared machine).
 #include <sys/resource.h>
@@ -24,6 +30,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -49,6 +56,8 @@ struct Options {
   double warmup_s = 5.0;       // [s] before the window: discovery and matching
   double tail_s = 1.0;         // [s] published after the window, so that its last samples are not the last
   bool check = false;
+  std::string discovery_server;  // HOST:PORT of a discovery server; empty: simple discovery (or the environment's)
+  std::int64_t start_ns = 0;     // [ns] steady clock at the fork: the reference of the matching times
 };
 
 std::int64_t now_ns() {
@@ -79,7 +88,22 @@ struct RobotCounts {
   std::array<std::uint64_t, 2> received{};  // [-] window samples: pose, command
   std::uint64_t cross_talk = 0;             // [-] samples of another robot
   std::vector<double> latency_us;           // [us] one way, window samples
+  std::array<std::int64_t, 2> first_ns{};   // [ns] steady clock of the stream's first sample (any seq); 0: none
 };
+
+// "" if `s` is HOST:PORT (one server: a host name or IPv4 address, a port in 1..65535), else why not.
+std::string check_server(const std::string& s) {
+  const auto colon = s.rfind(':');
+  if (s.find(';') != std::string::npos) return "one server only (HOST:PORT), not a list";
+  if (colon == std::string::npos || colon == 0) return "expected HOST:PORT, e.g. 127.0.0.1:11811";
+  const std::string port = s.substr(colon + 1);
+  if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoi(port) < 1 || std::stoi(port) > 65535) {
+    return "the port \"" + port + "\" must be a number in 1..65535";
+  }
+  if (s.substr(0, colon).find_first_of(" []/") != std::string::npos) return "the host must be an IPv4 address or name";
+  return "";
+}
 
 // The subscriber process: writes its JSON result line to `out`.
 int subscriber(const Options& o, int in, int out) {
@@ -87,6 +111,10 @@ int subscriber(const Options& o, int in, int out) {
   const auto n = static_cast<std::uint64_t>(std::llround(o.duration_s * o.rate_hz));
   const auto deadline = cosim::deadline_period(cosim::from_seconds(1.0 / o.rate_hz, "--rate"), 1.0);
   std::vector<RobotCounts> counts(static_cast<std::size_t>(o.robots));
+  // robot streams that delivered a first sample: progress on stderr when all 2R have (minutes at large R)
+  std::atomic<int> matched{0};
+  const int streams = 2 * o.robots;
+  const std::int64_t start_ns = o.start_ns;
   std::vector<std::unique_ptr<cosim::Transport>> transports;
   for (int k = 0; k < o.robots; ++k) {
     dds::DomainOptions d;
@@ -96,13 +124,20 @@ int subscriber(const Options& o, int in, int out) {
     auto t = dds::make_transport(d);
     RobotCounts& c = counts[static_cast<std::size_t>(k)];
     const std::string id = robot_name(k);
-    auto on_sample = [&c, id, warm, n](std::size_t stream, const std::string& robot, std::uint64_t seq,
-                                       std::int64_t stamp_ns) {
+    auto on_sample = [&c, &matched, streams, start_ns, id, warm, n](std::size_t stream, const std::string& robot,
+                                                                   std::uint64_t seq, std::int64_t stamp_ns) {
       const double us = 1e-3 * static_cast<double>(now_ns() - stamp_ns);
       std::lock_guard<std::mutex> lock(c.m);
       if (robot != id) {
         ++c.cross_talk;
         return;
+      }
+      if (c.first_ns[stream] == 0) {
+        c.first_ns[stream] = now_ns();
+        if (++matched == streams) {
+          std::fprintf(stderr, "traffic_bench: all %d robot streams delivered after %.1f s\n", streams,
+                       1e-9 * static_cast<double>(c.first_ns[stream] - start_ns));
+        }
       }
       if (seq < warm || seq >= warm + n) return;
       ++c.received[stream];
@@ -144,9 +179,14 @@ int subscriber(const Options& o, int in, int out) {
   while (!complete() && Steady::now() < give_up) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   for (auto& t : transports) t->close();
   std::array<std::uint64_t, 2> total{};
-  std::uint64_t cross = 0, min_received = n, short_robots = 0;
+  std::uint64_t cross = 0, min_received = n, short_robots = 0, unmatched = 0;
+  std::int64_t last_first_ns = 0;
   std::vector<double> latency;
   for (auto& c : counts) {
+    for (const std::int64_t f : c.first_ns) {
+      if (f == 0) ++unmatched;
+      last_first_ns = std::max(last_first_ns, f);
+    }
     total[0] += c.received[0];
     total[1] += c.received[1];
     cross += c.cross_talk;
@@ -155,17 +195,20 @@ int subscriber(const Options& o, int in, int out) {
     latency.insert(latency.end(), c.latency_us.begin(), c.latency_us.end());
   }
   const app::Percentiles p = app::percentiles(std::move(latency));
+  // [s] from the fork to the last stream's first sample; -1 if a robot's stream delivered none
+  const double matched_s = unmatched > 0 ? -1.0 : 1e-9 * static_cast<double>(last_first_ns - o.start_ns);
   // first character: 1 if every robot received all n of both streams and nothing crossed over, else 0
-  char line[768];
+  char line[1024];
   std::snprintf(line, sizeof line,
                 "%d{\"poses_received\": %llu, \"commands_received\": %llu, \"min_received_per_robot_stream\": %llu, "
                 "\"robots_short\": %llu, \"cross_talk\": %llu, \"requested_deadline_missed\": %llu, "
-                "\"latency_us\": {\"p50\": %.0f, \"p99\": %.0f, \"max\": %.0f}, \"subscriber_cpu_s\": %.2f}\n",
+                "\"latency_us\": {\"p50\": %.0f, \"p99\": %.0f, \"max\": %.0f}, \"subscriber_cpu_s\": %.2f, "
+                "\"subscriber_cpu_total_s\": %.2f, \"robot_streams_unmatched\": %llu, \"all_matched_s\": %.2f}\n",
                 short_robots == 0 && cross == 0 ? 1 : 0,
                 static_cast<unsigned long long>(total[0]), static_cast<unsigned long long>(total[1]),
                 static_cast<unsigned long long>(min_received), static_cast<unsigned long long>(short_robots),
                 static_cast<unsigned long long>(cross), static_cast<unsigned long long>(misses1 - misses0), p.p50,
-                p.p99, p.max, cpu1 - cpu0);
+                p.p99, p.max, cpu1 - cpu0, cpu_seconds(), static_cast<unsigned long long>(unmatched), matched_s);
   const std::string s(line);
   if (write(out, s.data(), s.size()) != static_cast<ssize_t>(s.size())) std::perror("traffic_bench: write");
   return 0;
@@ -191,8 +234,26 @@ int main(int argc, char** argv) {
   cli.add_option("--duration", o.duration_s, "[s] measured window")->check(CLI::PositiveNumber)->capture_default_str();
   cli.add_option("--warmup", o.warmup_s, "[s] published before the window (discovery, matching)")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  cli.add_option("--discovery-server", o.discovery_server,
+                 "HOST:PORT of softloop-discovery (started beforehand on --domain): every participant is its client "
+                 "(sets ROS_DISCOVERY_SERVER); default: simple multicast discovery")
+      ->check(CLI::Validator([](const std::string& s) { return check_server(s); }, "HOST:PORT"));
   cli.add_flag("--check", o.check, "exit 1 unless every sample of the window arrived and none crossed over");
   CLI11_PARSE(cli, argc, argv);
+  // read by Fast DDS at every participant's creation (it turns the SIMPLE participants into clients)
+  if (!o.discovery_server.empty()) setenv("ROS_DISCOVERY_SERVER", o.discovery_server.c_str(), 1);
+  const char* env_server = std::getenv("ROS_DISCOVERY_SERVER");
+  const std::string server = env_server ? env_server : "";
+  if (!server.empty()) {
+    const std::string why = check_server(server);
+    if (!why.empty()) {
+      std::fprintf(stderr, "traffic_bench: ROS_DISCOVERY_SERVER = %s: %s\n", server.c_str(), why.c_str());
+      return 2;
+    }
+  }
+  const std::string discovery = server.empty() ? "simple" : "server " + server;
+  std::fprintf(stderr, "traffic_bench: %d robots, discovery: %s\n", o.robots, discovery.c_str());
+  o.start_ns = now_ns();
 
   // fork before any DDS entity exists (no threads yet)
   int to_sub[2], to_pub[2];
@@ -231,7 +292,7 @@ int main(int argc, char** argv) {
     return m;
   };
   std::uint64_t late_ticks = 0, late_window = 0, offered0 = 0, offered1 = 0;
-  double cpu0 = 0, cpu1 = 0, wall_s = 0;
+  double cpu0 = 0, cpu1 = 0, wall_s = 0, created_s = 0;
   std::string sub_line;
   int rc = 0;
   try {
@@ -250,8 +311,8 @@ int main(int argc, char** argv) {
     }
     if (read_byte(to_pub[0]) != 'R') throw std::runtime_error("the subscriber process failed before it was ready");
     // progress on stderr: at R = 100 on a loaded machine creating the participants alone takes minutes
-    std::fprintf(stderr, "traffic_bench: %d participants created in %.1f s\n", 2 * o.robots,
-                 std::chrono::duration<double>(Steady::now() - created0).count());
+    created_s = std::chrono::duration<double>(Steady::now() - created0).count();
+    std::fprintf(stderr, "traffic_bench: %d participants created in %.1f s\n", 2 * o.robots, created_s);
     // tick k at t0 + k period: every robot's pose and command, stamped with the steady clock
     const auto t0 = Steady::now();
     const auto w0 = t0 + warm * period;
@@ -315,10 +376,13 @@ int main(int argc, char** argv) {
   const bool complete = sub_line[0] == '1';
   // the subscriber's object, merged with the publisher's counts
   const unsigned long long expected = static_cast<unsigned long long>(n) * static_cast<unsigned long long>(o.robots);
-  std::printf("{\"robots\": %d, \"rate_hz\": %g, \"duration_s\": %g, \"expected_per_stream\": %llu, "
-              "\"offered_deadline_missed\": %llu, \"late_ticks\": %llu, \"publisher_cpu_s\": %.2f, \"wall_s\": %.3f, %s\n",
-              o.robots, o.rate_hz, o.duration_s, expected, static_cast<unsigned long long>(offered1 - offered0),
-              static_cast<unsigned long long>(late_window), cpu1 - cpu0, wall_s, sub_line.c_str() + 2);
+  std::printf("{\"robots\": %d, \"rate_hz\": %g, \"duration_s\": %g, \"discovery\": \"%s\", "
+              "\"expected_per_stream\": %llu, \"created_s\": %.2f, "
+              "\"offered_deadline_missed\": %llu, \"late_ticks\": %llu, \"publisher_cpu_s\": %.2f, "
+              "\"publisher_cpu_total_s\": %.2f, \"wall_s\": %.3f, %s\n",
+              o.robots, o.rate_hz, o.duration_s, discovery.c_str(), expected, created_s,
+              static_cast<unsigned long long>(offered1 - offered0), static_cast<unsigned long long>(late_window),
+              cpu1 - cpu0, cpu_seconds(), wall_s, sub_line.c_str() + 2);
   if (o.check) {
     if (!complete) {
       std::fprintf(stderr, "traffic_bench: samples of the window missing or crossed over\n");
