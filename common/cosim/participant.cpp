@@ -323,22 +323,6 @@ std::optional<RunResult> LockstepParticipant::check_clock(const Clock& clock) {
   return std::nullopt;
 }
 
-// Rule 2 (requires inbox_.mutex): every upstream StepAck(k) is in and every input sample they announce, or a peer
-// failed (=> failure). Fills what is missing, for the messages.
-bool LockstepParticipant::inputs_complete(const Clock& clock, InputWait& w) const {
-  w.failure = peer_failure();
-  if (w.failure) return true;
-  w.missing = missing_acks(clock, inbox_.acks, options_.stage, inputs_, outputs_);
-  if (!w.missing.empty()) return false;
-  w.required = required_counts(clock, inbox_.acks, options_.stage, inputs_, outputs_);
-  w.received = inbox_.received;
-  for (const DataTopic x : options_.inputs) {
-    const auto i = static_cast<std::size_t>(x);
-    if (w.received[i] < w.required[i]) return false;
-  }
-  return true;
-}
-
 // Real time: the upstream's samples of this instant (stamped t_k), for at most half a step of wall time (h / 2F),
 // so that a participant answers the measurement of this instant rather than the one before; a late upstream, or
 // one not due at t_k, delays it at most that long, and it then acts on what has arrived
@@ -385,9 +369,23 @@ TopicMask LockstepParticipant::upstream_inputs(const Clock& clock) const {
 // Lockstep: the StepAcks of the lower stages and every input sample they announce for this step
 std::optional<RunResult> LockstepParticipant::await_inputs(const Clock& clock,
                                                            const std::function<bool()>& stop_requested) {
-  InputWait w;
-  auto& [missing, failure, required, received] = w;
-  const auto inputs_complete = [&] { return this->inputs_complete(clock, w); };
+  std::vector<std::string> missing;
+  std::optional<std::string> failure;
+  TopicCounts required{};
+  TopicCounts received{};
+  const auto inputs_complete = [&] {
+    failure = peer_failure();
+    if (failure) return true;
+    missing = missing_acks(clock, inbox_.acks, options_.stage, inputs_, outputs_);
+    if (!missing.empty()) return false;
+    required = required_counts(clock, inbox_.acks, options_.stage, inputs_, outputs_);
+    received = inbox_.received;
+    for (const DataTopic x : options_.inputs) {
+      const auto i = static_cast<std::size_t>(x);
+      if (received[i] < required[i]) return false;
+    }
+    return true;
+  };
   switch (wait_on(inbox_, inputs_complete, steady_clock::now() + options_.timeout, options_.heartbeat,
                   [this] { publish_status(state_, ""); }, stop_requested)) {
     case WaitEnd::stop: return stopped(clock.step);
@@ -499,7 +497,7 @@ RunResult LockstepParticipant::run(const StepFunction& on_step, const std::funct
     if (clock.lockstep) {
       if (auto r = await_inputs(clock, stop_requested)) return *r;     // lower stages' acks and samples of step k
     } else {
-      if (auto r = await_inputs_briefly(clock, stop_requested)) return *r;  // the same, within half a step
+      if (auto r = await_inputs_briefly(clock, stop_requested)) return *r;  // upstream samples of t_k, briefly
     }
     if (auto r = act(clock, on_step)) return *r;                       // inputs at <= t_k => on_step => outputs
     if (auto r = acknowledge(clock)) return *r;                        // => StepAck of step k

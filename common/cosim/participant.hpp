@@ -161,12 +161,6 @@ class LockstepParticipant {
   void watch_peers();
   void set_deadlines(const Clock& clock);
   StepInputs take_inputs(const Clock& clock, SimTime due_time);
-  struct InputWait {
-    std::vector<std::string> missing;  // upstream participants without StepAck(k)
-    std::optional<std::string> failure;
-    TopicCounts required{}, received{};
-  };
-  bool inputs_complete(const Clock& clock, InputWait& w) const;  // requires inbox_.mutex
   TopicMask upstream_inputs(const Clock& clock) const;
   RunResult fail(std::string message, std::uint64_t steps);
   RunResult stopped(std::uint64_t step);
