@@ -214,7 +214,9 @@ TEST(InMemoryFaults, ASecondParticipantWithTheSameNameIsRefusedNamingBoth) {
   InMemoryBus bus;
   MasterOptions mo;
   mo.participants = {"sensor"};
-  mo.duration_ns = 300'000'000;
+  // long enough that the second one joins while the run goes on, even when its thread starts late (a loaded
+  // machine): joining a finished run fails for another reason ("joined a lockstep run already at step N")
+  mo.duration_ns = 3'000'000'000;
   testing::LagPlant plant;
   ParticipantOptions o;
   o.name = "sensor";
