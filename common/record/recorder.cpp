@@ -45,7 +45,6 @@ introspect::RecordSummary record(const RecorderOptions& o, const std::function<b
 
   std::mutex queue_mutex;
   std::vector<introspect::Received> queue, batch;
-  std::uint64_t received = 0;  // samples queued so far (under queue_mutex)
   introspect::Observer observer(o.domain_id, "softloop-record", o.security_dir);
   std::map<std::string, Topic> topics;
   std::set<std::string> refused;
@@ -98,10 +97,9 @@ introspect::RecordSummary record(const RecorderOptions& o, const std::function<b
       if (topics.count(e.topic) || refused.count(e.topic) || !topic_matches(o.topics, e.topic)) continue;
       std::optional<introspect::Subscription> s;
       try {
-        s = observer.subscribe(e.topic, [&queue_mutex, &queue, &received](introspect::Received&& r) {
+        s = observer.subscribe(e.topic, [&queue_mutex, &queue](introspect::Received&& r) {
           std::lock_guard lock(queue_mutex);
           queue.push_back(std::move(r));
-          ++received;
         });
       } catch (const std::exception& ex) {
         refused.insert(e.topic);
@@ -128,22 +126,23 @@ introspect::RecordSummary record(const RecorderOptions& o, const std::function<b
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   // Asked to stop, often just after the writers left: what already reached this host (in the sockets, in the
-  // receive threads) is taken too, until nothing has arrived for kQuiet, for at most kDrainLimit.
+  // receive threads) is taken too, until nothing has arrived for kQuiet, for at most kDrainLimit (the queue
+  // only grows until the last drain below, so its size tells).
   {
     constexpr auto kQuiet = std::chrono::milliseconds(50);
     constexpr auto kDrainLimit = std::chrono::seconds(1);
     const auto give_up = SteadyClock::now() + kDrainLimit;
     auto quiet_since = SteadyClock::now();
-    std::uint64_t seen = 0;
+    std::size_t seen = 0;
     {
       std::lock_guard lock(queue_mutex);
-      seen = received;
+      seen = queue.size();
     }
     while (SteadyClock::now() < give_up && SteadyClock::now() - quiet_since < kQuiet) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
       std::lock_guard lock(queue_mutex);
-      if (received != seen) {
-        seen = received;
+      if (queue.size() != seen) {
+        seen = queue.size();
         quiet_since = SteadyClock::now();
       }
     }

@@ -21,7 +21,6 @@ struct Recorded {
   std::vector<PoseMeasurement> poses;  // as the controller received them
   std::vector<SimTime> step_times;     // t_k of every controller step
   std::vector<std::size_t> poses_per_step;
-  std::vector<SimTime> newest_pose_times;  // delivery time of the newest pose of every step (-1: none)
 };
 
 struct Outcomes {
@@ -103,7 +102,6 @@ Outcomes run_scenario(const Scenario& s) {
           k_seen = in.step;
           out.recorded.step_times.push_back(in.t);
           out.recorded.poses_per_step.push_back(in.poses.size());
-          out.recorded.newest_pose_times.push_back(in.poses.empty() ? -1 : in.poses.back().delivery_time_ns);
           for (const auto& pose : in.poses) out.recorded.poses.push_back(pose);
           if (in.poses.empty()) return;
           TendonCommand c;
@@ -327,8 +325,8 @@ TEST(LockstepRun, RealTimeModePacesAndNeedsNoAcks) {
 }
 
 TEST(LockstepRun, InRealTimeTheControllerAnswersThePoseOfItsOwnInstant) {
-  // real time at 1x, 10 ms steps: the controller waits (at most 5 ms) for the sensor's StepAck of the step, so it
-  // acts on the pose of t_k, not on the one of t_(k-1), which is all it has when it acts at once on the Clock
+  // real time at 1x, 10 ms steps: the controller waits (at most 5 ms) for the sensor's pose stamped t_k, so it
+  // acts on it, not on the one of t_(k-1), which is all it has when it acts at once on the Clock
   Scenario s;
   s.real_time_factor = 1.0;
   s.duration = 300'000'000;
@@ -336,8 +334,11 @@ TEST(LockstepRun, InRealTimeTheControllerAnswersThePoseOfItsOwnInstant) {
   ASSERT_EQ(o.master.outcome, RunOutcome::finished) << o.master.message;
   ASSERT_EQ(o.controller.outcome, RunOutcome::finished) << o.controller.message;
   const std::size_t n = o.recorded.step_times.size();
-  std::size_t own = 0;
-  for (std::size_t i = 0; i < n; ++i) own += o.recorded.newest_pose_times[i] == o.recorded.step_times[i];
+  std::size_t own = 0, taken = 0;  // steps whose newest pose is of their own instant; poses taken so far
+  for (std::size_t i = 0; i < n; ++i) {
+    taken += o.recorded.poses_per_step[i];
+    own += o.recorded.poses_per_step[i] > 0 && o.recorded.poses[taken - 1].delivery_time_ns == o.recorded.step_times[i];
+  }
   EXPECT_GE(n, 25u);
   EXPECT_GE(own, n * 9 / 10) << own << " of " << n << " steps on the pose of their own instant";
 }
