@@ -220,7 +220,7 @@ t::DynamicType_ptr Observer::dynamic_type(const std::string& type_name) const {
   return it == impl_->dynamic_types.end() ? t::DynamicType_ptr(nullptr) : it->second;
 }
 
-std::optional<Subscription> Observer::subscribe(const std::string& topic, OnSample on_sample) {
+std::optional<Subscription> Observer::subscribe(const std::string& topic, OnSample on_sample, bool live) {
   // What discovery knows, under the lock; the entities are created without it: Fast DDS calls the discovery
   // listener (which takes the lock) with its own discovery mutex held, and creating a reader takes that mutex.
   std::optional<Subscription> found;
@@ -244,8 +244,8 @@ std::optional<Subscription> Observer::subscribe(const std::string& topic, OnSamp
       if (err != impl_->type_errors.end()) throw std::runtime_error("topic " + topic + ": " + err->second);
       return std::nullopt;
     }
-    found = Subscription{topic, first.type_name, type->second,
-                         writers.empty() ? choose_reader_qos_from_readers(readers) : choose_reader_qos(writers)};
+    ReaderChoice qos = writers.empty() ? choose_reader_qos_from_readers(readers) : choose_reader_qos(writers);
+    found = Subscription{topic, first.type_name, type->second, live ? live_only(std::move(qos)) : std::move(qos)};
     dynamic = impl_->dynamic_types[first.type_name];
   }
   const Subscription& s = *found;

@@ -67,9 +67,9 @@ class Observer {
   eprosima::fastrtps::types::DynamicType_ptr dynamic_type(const std::string& type_name) const;
 
   // Creates a reader of `topic` once a writer (or, before any writer, a reader) and the type are known (QoS from
-  // choose_reader_qos, or choose_reader_qos_from_readers). Returns
+  // choose_reader_qos, or choose_reader_qos_from_readers; `live`: then live_only, for a rate measurement). Returns
   // nothing when they are not known yet; throws std::runtime_error when Fast DDS refuses the reader.
-  std::optional<Subscription> subscribe(const std::string& topic, OnSample on_sample);
+  std::optional<Subscription> subscribe(const std::string& topic, OnSample on_sample, bool live = false);
 
   std::uint64_t incompatible_qos() const;  // requested-incompatible-QoS events of our readers
   std::uint64_t matched_writers() const;   // writers our readers are matched with now

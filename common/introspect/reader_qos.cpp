@@ -44,4 +44,14 @@ ReaderChoice choose_reader_qos_from_readers(const std::vector<WriterQos>& reader
   return c;
 }
 
+ReaderChoice live_only(ReaderChoice matched) {
+  if (matched.reliable || matched.transient_local) {
+    matched.notes.push_back("measuring the live stream: reading BEST_EFFORT VOLATILE instead of " + matched.text() +
+                            " (--reliable reads every sample)");
+  }
+  matched.reliable = false;
+  matched.transient_local = false;
+  return matched;
+}
+
 }  // namespace softloop::introspect

@@ -39,4 +39,11 @@ struct ReaderChoice {
 ReaderChoice choose_reader_qos(const std::vector<WriterQos>& writers);
 ReaderChoice choose_reader_qos_from_readers(const std::vector<WriterQos>& readers);  // no writer discovered yet
 
+// The reader of a rate measurement (softloop-topic hz): BEST_EFFORT VOLATILE, whatever the writers offer, with a
+// note when that is weaker than `matched`. It measures the stream as it arrives and takes no part in it: no
+// acknowledgements and no repairs (a writer never waits for it), no history burst from a transient-local writer
+// in its periods, and a third of a reliable reader's CPU (hz_cpu.sh: Fast DDS 2.9 as Debian builds it runs its
+// reliable reader's assertions, 8 gettid system calls per sample). What it loses shows as sequence gaps.
+ReaderChoice live_only(ReaderChoice matched);
+
 }  // namespace softloop::introspect

@@ -1,1 +1,1 @@
-softloop_add_executable(softloop-topic SOURCES main.cpp DEPS softloop::introspect softloop::idl softloop::app)
+softloop_add_executable(softloop-topic SOURCES main.cpp DEPS softloop::introspect softloop::record softloop::idl softloop::app)

@@ -2,7 +2,8 @@
 //   list                every topic with its type name, writers and readers
 //   info TOPIC          its writers and readers with their QoS, and its type's fields as discovered
 //   echo TOPIC          every sample with field names (text, --json or --csv), decoded from the discovered type
-//   hz / delay / bw     rate and period statistics / source -> reception latency / bandwidth
+//   hz / delay / bw     rate and period statistics (a best-effort volatile reader: live_only) / source ->
+//                       reception latency / bandwidth
 // The last stdout line is a JSON summary (introspect.TopicSummary of idl/introspect.proto).
 #include <sys/resource.h>
 
@@ -24,6 +25,7 @@
 #include "introspect/sample_decoder.hpp"
 #include "introspect/stats.hpp"
 #include "introspect/type_description.hpp"
+#include "record/gaps.hpp"
 
 // From the generated <dds/softloopTypeObject.h>, which is not included: it says `using namespace
 // eprosima::fastrtps::types`, whose operator== templates make Protobuf's headers ambiguous.
@@ -45,6 +47,7 @@ struct Options {
   bool json = false, csv = false;
   std::size_t window = 0;
   double wait_s = 10.0;
+  bool reliable = false;  // hz: read with the QoS that matches the writers instead of live_only
 };
 
 double cpu_seconds() {
@@ -163,7 +166,7 @@ int listen(Observer& obs, const std::string& verb, const Options& o, TopicSummar
     sub = obs.subscribe(topic, [&](Received&& r) {
       std::lock_guard lock(m);
       queue.push_back(std::move(r));
-    });
+    }, verb == "hz" && !o.reliable);
     if (sub) break;
     if (SteadyClock::now() > wait_end) {
       std::fprintf(stderr, "softloop-topic: no writer or reader of %s with a known type on domain %d within %g s\n", o.topic.c_str(),
@@ -184,6 +187,7 @@ int listen(Observer& obs, const std::string& verb, const Options& o, TopicSummar
   std::vector<std::int64_t> source, reception;
   std::vector<std::uint64_t> bytes;
   std::vector<double> delay_us, sim_delay_s;
+  record::GapDetector gaps;  // lost samples: gaps in each writer's sequence numbers
   bool csv_header = false;
   long n = 0;
   const auto t0 = SteadyClock::now();
@@ -250,6 +254,7 @@ int listen(Observer& obs, const std::string& verb, const Options& o, TopicSummar
         }
       }
       ++n;
+      (void)gaps.observe(*r.writer_guid, r.sequence);
       source.push_back(r.source_ns);
       reception.push_back(r.reception_ns);
       bytes.push_back(r.bytes.size());
@@ -299,9 +304,15 @@ int listen(Observer& obs, const std::string& verb, const Options& o, TopicSummar
   s.set_seconds(wall);
   s.set_cpu_fraction(wall > 0 ? (cpu_seconds() - cpu0) / wall : 0.0);
   s.set_samples(n);
+  s.set_lost_samples(static_cast<std::int64_t>(gaps.lost()));
   s.set_matched(obs.matched_writers() > 0 || n > 0);
   s.set_incompatible_qos(static_cast<std::int64_t>(obs.incompatible_qos()));
   report(true);
+  if (gaps.lost() > 0) {
+    std::fprintf(stderr, "softloop-topic: %llu samples of %s lost (gaps in the writers' sequence numbers)%s\n",
+                 static_cast<unsigned long long>(gaps.lost()), topic.c_str(),
+                 sub->qos.reliable ? "" : ": the periods span them; --reliable reads every sample");
+  }
   if (obs.incompatible_qos() > 0) {
     std::fprintf(stderr, "softloop-topic: %llu writers of %s have a QoS this reader cannot match (%s)\n",
                  static_cast<unsigned long long>(obs.incompatible_qos()), topic.c_str(), sub->qos.text().c_str());
@@ -345,6 +356,8 @@ int main(int argc, char** argv) {
   }
   auto* json = verbs["echo"]->add_flag("--json", o.json, "one JSON object per sample");
   verbs["echo"]->add_flag("--csv", o.csv, "CSV, a header line then one row per sample")->excludes(json);
+  verbs["hz"]->add_flag("--reliable", o.reliable,
+                        "read with the writers' QoS (every sample, repaired) instead of BEST_EFFORT VOLATILE");
   for (const char* v : {"hz", "delay", "bw"}) {
     verbs[v]->add_option("--window", o.window, "statistics over the last N samples (0: all)")->capture_default_str();
   }

@@ -134,6 +134,12 @@ def case_hz_1khz():
     check(int(s["samples"]) >= 4500, "about 5000 samples in 5 s: %s" % s["samples"])
     # what it costs is a benchmark's (tests/bench/introspect/hz_cpu.sh), not a timed test's; here only that it is told
     check(0 < s["cpu_fraction"] < 1, "its CPU fraction is reported: %s" % s["cpu_fraction"])
+    check(s["reader_qos"] == "BEST_EFFORT VOLATILE KEEP_ALL", "hz reads the live stream: %s" % s["reader_qos"])
+    check(int(s["lost_samples"]) >= 0, "its lost samples are counted: %s" % s["lost_samples"])
+    r = run([TOPIC_BIN, "hz", "probe/Reading", "--domain", str(DOMAIN), "--duration", "1", "--reliable"])
+    s = last_json(r.stdout)
+    check(s["reader_qos"] == "RELIABLE VOLATILE KEEP_ALL" and s["lost_samples"] == "0" and abs(s["rate_hz"] - 1000) <= 5,
+          "hz --reliable reads with the writer's QoS and loses nothing: %s" % s)
     r = run([TOPIC_BIN, "bw", "probe/Reading", "--domain", str(DOMAIN), "--duration", "2"])
     s = last_json(r.stdout)
     check(s["bytes_per_message"] > 100 and abs(s["bytes_per_second"] / s["bytes_per_message"] - 1000) < 50, "bw: %s" % s)

@@ -47,5 +47,20 @@ TEST(ReaderQos, WithoutWritersTheWeakestReaderRequestMatchesEveryWriterTheReader
   EXPECT_NE(weak.notes[2].find("reader r2 requests VOLATILE"), std::string::npos);
 }
 
+TEST(ReaderQos, ARateMeasurementReadsBestEffortVolatileAndSaysWhatItGaveUp) {
+  const auto matched = choose_reader_qos({{"w1", true, Durability::transient_local, {"p"}}});
+  const auto live = live_only(matched);
+  EXPECT_EQ(live.text(), "BEST_EFFORT VOLATILE KEEP_ALL partition=p");
+  ASSERT_EQ(live.notes.size(), 1u);
+  EXPECT_NE(live.notes[0].find("instead of RELIABLE TRANSIENT_LOCAL KEEP_ALL partition=p"), std::string::npos);
+  EXPECT_NE(live.notes[0].find("--reliable"), std::string::npos);
+
+  // nothing to give up: no note
+  const auto weak_matched = choose_reader_qos({{"w1", false, Durability::volatile_, {}}});
+  const auto weak = live_only(weak_matched);
+  EXPECT_EQ(weak.text(), "BEST_EFFORT VOLATILE KEEP_ALL");
+  EXPECT_EQ(weak.notes, weak_matched.notes);
+}
+
 }  // namespace
 }  // namespace softloop::introspect
