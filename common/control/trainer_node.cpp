@@ -57,19 +57,29 @@ cosim::ParticipantOptions TrainerNode::participant_options(const std::string& ro
   return o;
 }
 
+// tau_i = B(t_i) into tau_scratch_, inside the ranges by construction; clamped anyway against rounding
+void TrainerNode::babbling_tension(cosim::SimTime t_i) {
+  signal_.at(cosim::to_seconds(t_i), tau_scratch_);
+  clamp(range_, tau_scratch_);
+}
+
+// Step k = [t_k, t_k + h):
+//  1. every instant t_i <= t_k not recorded yet: (x_i, tau_i), x_i the newest pose delivered at <= t_i (every pose
+//     delivered at <= t_k has arrived by step k);
+//  2. every babbling command due (t_i + L) before t_k + h: published, stamped t_i + L. With h = T that is the
+//     command of t_k; with h > T (a TRAIN phase's longer step) the step's commands go out before its states are
+//     integrated, which babbling allows: B(t) does not depend on what is measured.
 void TrainerNode::on_step(const cosim::StepInputs& in, cosim::StepOutputs& out) {
-  for (const auto& p : in.poses) {
-    x_latest_ = p.position;
-    x_latest_seq_ = p.seq;
-    x_used_ = false;
-  }
-  while (next_ < n_samples_ && grid_.time_of(next_) <= in.t) {
-    const cosim::SimTime t_i = grid_.time_of(next_);
-    // tau_i = B(t_i), inside the ranges by construction; clamped anyway against rounding
-    signal_.at(cosim::to_seconds(t_i), tau_scratch_);
-    clamp(range_, tau_scratch_);
-    std::vector<double> tau(tau_scratch_.data(), tau_scratch_.data() + tau_scratch_.size());
+  poses_.insert(poses_.end(), in.poses.begin(), in.poses.end());  // by delivery time, step after step
+  while (next_record_ < n_samples_ && grid_.time_of(next_record_) <= in.t) {
+    const cosim::SimTime t_i = grid_.time_of(next_record_);
+    while (!poses_.empty() && poses_.front().delivery_time_ns <= t_i) {
+      x_latest_ = poses_.front().position;
+      x_used_ = false;
+      poses_.pop_front();
+    }
     if (x_latest_) {
+      babbling_tension(t_i);
       data_.add(tau_scratch_, Eigen::Vector3d((*x_latest_)[0], (*x_latest_)[1], (*x_latest_)[2]));
       if (x_used_) ++counters_.stale_samples;
       x_used_ = true;
@@ -77,10 +87,16 @@ void TrainerNode::on_step(const cosim::StepInputs& in, cosim::StepOutputs& out) 
     } else {
       ++counters_.samples_skipped;
     }
-    pending_.push(t_i + options_.latency_ns, std::move(tau));
-    ++next_;
+    ++next_record_;
   }
-  counters_.commands_published += pending_.publish_due(in.t, out);
+  const cosim::SimTime end = in.t + std::max<cosim::SimTime>(in.step_ns, 1);
+  while (next_command_ < n_samples_ && grid_.time_of(next_command_) + options_.latency_ns < end) {
+    const cosim::SimTime t_i = grid_.time_of(next_command_);
+    babbling_tension(t_i);
+    pending_.push(t_i + options_.latency_ns, std::vector<double>(tau_scratch_.data(), tau_scratch_.data() + tau_scratch_.size()));
+    ++next_command_;
+  }
+  counters_.commands_published += pending_.publish_before(in.t, end, out);
   // Online: babbling over while the run goes on -> train now and hand the models to the controller.
   if (options_.train_in_run && babbling_done() && !trained_ && pending_.empty()) {
     const learn::Dataset data = dataset();

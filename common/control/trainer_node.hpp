@@ -5,7 +5,9 @@
 // tau_i = B(t_i) (learn::BabblingSignal, seeded, inside each tendon's range), delayed by the actuation latency
 // like a controller's command, and records the sample (x_i, tau_i) with x_i the newest PoseMeasurement
 // delivered at <= t_i, so sensor noise, drops, rate and latency shape the data exactly as they shape what a
-// controller sees. Samples before the first measurement arrives are skipped (counted).
+// controller sees. Samples before the first measurement arrives are skipped (counted). With a macro step h
+// longer than T (a TRAIN phase's time.train_step_s) each step publishes the commands due inside it ahead, stamped
+// with their instants, and records the instants up to t_k: the same samples as with h = T.
 //
 // Then it trains four models on the recorded Dataset, the paper's three (first-order NARX, second-order NARX,
 // inverse) and the second-order inverse, one thread each, writes dataset.pb, forward1.pb, forward2.pb,
@@ -16,6 +18,7 @@
 // files are the result.
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <map>
 #include <optional>
@@ -66,7 +69,7 @@ class TrainerNode {
 
   void on_step(const cosim::StepInputs& in, cosim::StepOutputs& out);
 
-  bool babbling_done() const { return next_ >= n_samples_; }
+  bool babbling_done() const { return next_record_ >= n_samples_; }
   bool trained() const { return trained_; }
   // The recorded samples so far as a Dataset (throws learn::FileError if fewer than 2).
   learn::Dataset dataset() const;
@@ -88,9 +91,12 @@ class TrainerNode {
   learn::BabblingSignal signal_;
   cosim::RateGrid grid_;
   std::int64_t n_samples_;
-  std::int64_t next_ = 0;
+  void babbling_tension(cosim::SimTime t_i);
+
+  std::int64_t next_record_ = 0;     // the next instant to record
+  std::int64_t next_command_ = 0;    // the next instant whose command is to be published
+  std::deque<cosim::PoseMeasurement> poses_;  // delivered, not yet the newest at a recorded instant
   std::optional<std::array<double, 3>> x_latest_;
-  std::uint64_t x_latest_seq_ = 0;
   bool x_used_ = false;
   learn::DatasetBuilder data_;       // the recorded samples (tau_i, x_i)
   Eigen::VectorXd tau_scratch_;

@@ -316,14 +316,28 @@ std::optional<RunResult> ClockMaster::await_step(const Clock& clock, const std::
   return std::nullopt;
 }
 
-// (q, q_dot, tensions) over [t_k, t_{k+1}] => RobotStates at the state instants inside it; a solver failure stops
-// the run or resets the plant to rest (on_solver_failure)
+// The earliest stamp > t of a TendonCommand received and not yet applied; INT64_MAX without one.
+SimTime ClockMaster::next_command_time(SimTime t) {
+  SimTime next = INT64_MAX;
+  std::lock_guard lock(inbox_.mutex);
+  for (const auto& r : inbox_.data[static_cast<std::size_t>(DataTopic::tendon_command)]) {
+    const SimTime c = std::get<TendonCommand>(r.message).sim_time_ns;
+    if (c > t) next = std::min(next, c);
+  }
+  return next;
+}
+
+// (q, q_dot, tensions) over [t_k, t_{k+1}] => RobotStates at the state instants inside it. It goes in pieces that
+// end at each state instant and at each command stamp inside the step (a command published ahead:
+// StepOutputs::publish_at), and applies the commands stamped <= the piece's start before each piece. A solver
+// failure stops the run or resets the plant to rest (on_solver_failure).
 std::optional<RunResult> ClockMaster::integrate(Plant& plant, SimTime t, SimTime t_next) {
   const SimTime end = options_.duration_ns;
   SimTime t_cur = t;
   while (t_cur < t_next) {
+    apply_commands(plant, t_cur);                                             // TendonCommands => held tensions
     const SimTime s = state_grid_->time_of(next_state_);
-    const SimTime piece_end = std::min(s, t_next);
+    const SimTime piece_end = std::min({s, t_next, next_command_time(t_cur)});
     const auto t0 = steady_clock::now();
     // t in seconds: n * (1 / rate) on the state grid (the arithmetic of softloop-sim's k * dt_out)
     const double t_seconds = piece_end == s ? static_cast<double>(next_state_) * state_period_s_ : to_seconds(piece_end);
@@ -466,9 +480,8 @@ RunResult ClockMaster::run(Plant& plant, const std::function<bool()>& stop_reque
         if (auto r = await_step(clock, stop_requested)) return *r;           // StepAcks, TendonCommands of step k
       }
       if (auto r = watch_peers(plant)) return *r;                             // peers lost or back => policy
-      apply_commands(plant, t);                                               // TendonCommands => held tensions
       const SimTime t_next = end == 0 ? t + h : std::min(t + h, end);
-      if (auto r = integrate(plant, t, t_next)) return *r;                    // [t_k, t_{k+1}] => RobotStates
+      if (auto r = integrate(plant, t, t_next)) return *r;                    // TendonCommands, [t_k, t_{k+1}] => RobotStates
       ++counters_.steps;
       t = t_next;
       pace(t);

@@ -98,6 +98,7 @@ class ClockMaster {
   void publish_status(ParticipantState state, const std::string& message);
   void publish_state(Plant& plant, SimTime t, const PlantStep& step);
   void apply_commands(Plant& plant, SimTime t);
+  SimTime next_command_time(SimTime t);
   RunResult fail(std::string message);
   RunResult refuse(std::string message);
   RunResult stop(std::uint64_t step);

@@ -22,7 +22,9 @@
 //     StepAck(k, its cumulative counts).
 //  3. physics waits for StepAck(k) from the whole roster and for sum_q StepAck_q(k).counts[TendonCommand]
 //     commands, applies the latest valid command stamped <= t_k, integrates [t_k, t_{k+1}], publishes the
-//     RobotStates due in (t_k, t_{k+1}], then Clock(k+1) with the roster counts of StepAck(k).
+//     RobotStates due in (t_k, t_{k+1}], then Clock(k+1) with the roster counts of StepAck(k). A command stamped
+//     inside (t_k, t_{k+1}) (published ahead: StepOutputs::publish_at, motor babbling) takes effect at its stamp:
+//     the integration is split there.
 //  4. No progress for longer than the wall-clock timeout -> the waiting side fails, naming what it waits for.
 //     A participant that fails or stops publishes Status{failed|stopped}; everyone else then fails at once.
 //  The last Clock has end_of_run = true (t_K = duration): nobody acts on it; participants finish.

@@ -65,12 +65,18 @@ void StepOutputs::publish(PoseMeasurement m) {
   sent(DataTopic::pose_measurement);
 }
 
-void StepOutputs::publish(TendonCommand m) {
+void StepOutputs::publish(TendonCommand m) { publish_at(std::move(m), t_); }
+
+void StepOutputs::publish_at(TendonCommand m, SimTime at) {
   check(DataTopic::tendon_command);
+  if (at < t_ || at >= t_ + std::max<SimTime>(h_, 1)) {
+    throw std::logic_error(options_->name + ": TendonCommand stamped " + std::to_string(at) + " ns, outside the step [" +
+                           std::to_string(t_) + ", " + std::to_string(t_ + h_) + ") ns");
+  }
   m.robot_id = options_->robot_id;
   m.seq = next_seq(DataTopic::tendon_command);
   m.source = options_->name;
-  m.sim_time_ns = t_;
+  m.sim_time_ns = at;
   transport_->publish(Message(std::move(m)));
   sent(DataTopic::tendon_command);
 }
@@ -428,7 +434,7 @@ std::optional<RunResult> LockstepParticipant::act(const Clock& clock, const Step
   }
   if (!due) return std::nullopt;
   StepInputs in = take_inputs(clock, due_time);
-  StepOutputs out(*transport_, options_, published_, health_, clock.sim_time_ns);
+  StepOutputs out(*transport_, options_, published_, health_, clock.sim_time_ns, clock.step_ns);
   try {
     on_step(in, out);
   } catch (const std::exception& e) {

@@ -106,6 +106,10 @@ class StepOutputs {
  public:
   void publish(PoseMeasurement m);
   void publish(TendonCommand m);
+  // A command that takes effect at `at` in [t_k, t_k + h), stamped `at`: the physics applies it from `at` on,
+  // inside the step. Only for commands that do not depend on what the step's inputs will be (motor babbling):
+  // the step's states are integrated after they are sent. Throws std::logic_error outside [t_k, t_k + h).
+  void publish_at(TendonCommand m, SimTime at);
   void publish(Setpoint m);
   void publish(ModelUpdate m);
   HealthCounters& health() { return *health_; }
@@ -113,8 +117,8 @@ class StepOutputs {
  private:
   friend class LockstepParticipant;
   StepOutputs(Transport& transport, const ParticipantOptions& options, TopicCounts& counts,
-              HealthCounters& health, SimTime t)
-      : transport_(&transport), options_(&options), counts_(&counts), health_(&health), t_(t) {}
+              HealthCounters& health, SimTime t, SimTime h)
+      : transport_(&transport), options_(&options), counts_(&counts), health_(&health), t_(t), h_(h) {}
   void check(DataTopic topic) const;
   void sent(DataTopic topic) { ++(*counts_)[static_cast<std::size_t>(topic)]; }
   std::uint64_t next_seq(DataTopic topic) const { return (*counts_)[static_cast<std::size_t>(topic)]; }
@@ -124,6 +128,7 @@ class StepOutputs {
   TopicCounts* counts_;
   HealthCounters* health_;
   SimTime t_;
+  SimTime h_;  // [ns] the step's length
 };
 
 enum class RunOutcome { finished, stopped, failed };

@@ -88,7 +88,7 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
     std::string participants;
     for (std::size_t i = 1; i < names.size(); ++i) participants += (i > 1 ? "," : "") + names[i];
     a.insert(a.end(), {"--model", o.has_model_file() ? o.model_file() : s.robot_model(), "--dynamics", o.dynamics(), "--state-rate", num(o.rate_hz()),
-                       "--step", num(t.macro_step_s()), "--duration", num(phase_duration_s(s, phase)),
+                       "--step", num(phase_step_s(s, phase)), "--duration", num(phase_duration_s(s, phase)),
                        "--participants", participants, "--out", PhaseFiles::robot_state_csv(ctx.phase_dir),
                        "--report", PhaseFiles::report(ctx.phase_dir, "physics")});
     if (t.mode() == REAL_TIME) a.insert(a.end(), {"--real-time", num(t.real_time_factor())});

@@ -1,5 +1,6 @@
 #include "orchestrate/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 
 #include "app/number.hpp"
 #include "app/printable.hpp"
+#include "cosim/time.hpp"
 #include "learn/model_file.hpp"
 #include "planner/paths.hpp"
 #include "rod/config.hpp"
@@ -194,6 +196,18 @@ void validate(const Scenario& s, const Check& c) {
   if (std::abs(t.macro_step_s() * 1e9 - std::round(t.macro_step_s() * 1e9)) > 1e-3) {
     c.fail("time.macro_step_s", Check::num(t.macro_step_s()), "must be a whole number of nanoseconds");
   }
+  if (t.has_train_step_s()) {
+    const double n = t.train_step_s() / t.macro_step_s();
+    c.positive("time.train_step_s", t.train_step_s());
+    if (std::abs(n - std::round(n)) > 1e-6) {
+      c.fail("time.train_step_s", Check::num(t.train_step_s()),
+             "must be a whole multiple of time.macro_step_s = " + Check::num(t.macro_step_s()) + " s");
+    }
+    if (t.mode() != LOCKSTEP) {
+      c.fail("time.train_step_s", Check::num(t.train_step_s()),
+             "only in LOCKSTEP mode (in real time the step's commands would be sent before their instant)");
+    }
+  }
   c.positive("time.real_time_factor", t.real_time_factor());
   c.positive("time.step_timeout_s", t.step_timeout_s());
   c.positive("time.finish_timeout_s", t.finish_timeout_s());
@@ -255,6 +269,18 @@ void validate(const Scenario& s, const Check& c) {
     }
     if (p.physics().has_relax_after_s()) c.non_negative(pp + "physics.relax_after_s", p.physics().relax_after_s());
     c.log_level(pp + "physics.launch", p.physics().launch());
+    if (ph.kind() == TRAIN && t.has_train_step_s()) {
+      // a step's samples of one topic must fit its writer's history (dds/qos.hpp: data topics keep 256), which a
+      // lost datagram is repaired from
+      for (const auto& [field, rate] : {std::pair{"physics.rate_hz", p.physics().rate_hz()},
+                                        {"sensing.rate_hz", p.sensing().rate_hz()}, {"trainer.rate_hz", p.trainer().rate_hz()}}) {
+        if (rate * t.train_step_s() > 256 + 1e-9) {
+          c.fail(pp + field, Check::num(rate),
+                 "gives " + Check::num(rate * t.train_step_s()) + " samples per step of time.train_step_s = " +
+                     Check::num(t.train_step_s()) + " s: at most 256 fit a writer's history");
+        }
+      }
+    }
     c.on_grid(pp + "sensing.rate_hz", p.sensing().rate_hz(), step);
     c.latency(pp + "sensing.latency_s", p.sensing().latency_s(), step);
     c.non_negative(pp + "sensing.jitter_s", p.sensing().jitter_s());
@@ -363,9 +389,23 @@ Time effective_time(const Scenario& s) {
   return t;
 }
 
+double phase_step_s(const Scenario& s, const Phase& phase) {
+  const Time t = effective_time(s);
+  return phase.kind() == TRAIN && t.has_train_step_s() ? t.train_step_s() : t.macro_step_s();
+}
+
 double phase_duration_s(const Scenario& s, const Phase& phase) {
   const Processes p = effective_processes(s, phase);
-  if (phase.kind() == TRAIN) return p.trainer().babble_duration_s();
+  if (phase.kind() == TRAIN) {
+    const double babble = p.trainer().babble_duration_s();
+    if (!s.time().has_train_step_s()) return babble;
+    // the last instant t_{n-1} is recorded at the first step t_k >= t_{n-1}, which must not be the run's end
+    const std::int64_t n = std::llround(babble * p.trainer().rate_hz());
+    const cosim::SimTime last = cosim::RateGrid::from_hz(p.trainer().rate_hz(), "trainer rate").time_of(n - 1);
+    const std::int64_t h = std::llround(s.time().train_step_s() * 1e9);
+    const std::int64_t steps = (last + h - 1) / h + 1;
+    return std::max(babble, static_cast<double>(steps * h) * 1e-9);
+  }
   planner::PathOptions o;
   o.rate_hz = p.planner().rate_hz();
   o.paths = static_cast<int>(p.planner().paths());

@@ -37,8 +37,11 @@ void validate_scenario(const scenario::Scenario& s, const std::string& origin);
 scenario::Processes effective_processes(const scenario::Scenario& s, const scenario::Phase& phase);
 scenario::Time effective_time(const scenario::Scenario& s);
 
-// Simulated duration of a phase [s]: TRAIN = babble_duration_s; TRACK = the planner's trajectory + tail_s.
+// Simulated duration of a phase [s]: TRAIN = babble_duration_s (with time.train_step_s: up to the first step
+// after the last babbling instant, plus that step); TRACK = the planner's trajectory + tail_s.
 double phase_duration_s(const scenario::Scenario& s, const scenario::Phase& phase);
+// The lockstep macro step of a phase [s]: time.train_step_s for a TRAIN phase when it is set, else macro_step_s.
+double phase_step_s(const scenario::Scenario& s, const scenario::Phase& phase);
 
 // Names of the processes a phase starts, in start order.
 std::vector<std::string> phase_process_names(const scenario::Phase& phase);

@@ -22,17 +22,10 @@
 namespace softloop {
 namespace {
 
-TEST(TrainerBus, BabblingRecordsTheSampleConventionAndTrainsFourModels) {
-  const std::filesystem::path out = std::filesystem::temp_directory_path() / ("softloop-trainer-bus-" + std::to_string(getpid()));
-  std::filesystem::remove_all(out);
+// One babbling run over the bus: ClockMaster with macro step h, the sensor, the trainer. Fails the test on a
+// run that does not finish.
+void babble(control::TrainerNode& trainer, cosim::SimTime step_ns, double duration_s, double state_rate_hz = 100.0) {
   cosim::InMemoryBus bus;
-  control::TrainerNodeOptions to;
-  to.babble_duration_s = 3.0;
-  to.epochs = 2;
-  to.hidden_forward = 4;
-  to.hidden_inverse = 4;
-  to.out_dir = out.string();
-  control::TrainerNode trainer({Eigen::VectorXd::Zero(3), Eigen::VectorXd::Constant(3, 3.0)}, to);
   cosim::RunResult sensor_result, trainer_result, master_result;
   std::thread sensor([&] {
     cosim::ParticipantOptions o;
@@ -61,7 +54,9 @@ TEST(TrainerBus, BabblingRecordsTheSampleConventionAndTrainsFourModels) {
   {
     cosim::MasterOptions mo;
     mo.participants = {"sensing", "trainer"};
-    mo.duration_ns = cosim::from_seconds(3.0, "duration");
+    mo.step_ns = step_ns;
+    mo.state_rate_hz = state_rate_hz;
+    mo.duration_ns = cosim::from_seconds(duration_s, "duration");
     cosim::testing::LagPlant plant;
     cosim::ClockMaster master(bus.connect("physics"), mo);
     master_result = master.run(plant, nullptr);
@@ -69,7 +64,22 @@ TEST(TrainerBus, BabblingRecordsTheSampleConventionAndTrainsFourModels) {
   sensor.join();
   babbler.join();
   ASSERT_EQ(master_result.outcome, cosim::RunOutcome::finished) << master_result.message;
+  ASSERT_EQ(sensor_result.outcome, cosim::RunOutcome::finished) << sensor_result.message;
   ASSERT_EQ(trainer_result.outcome, cosim::RunOutcome::finished) << trainer_result.message;
+}
+
+TEST(TrainerBus, BabblingRecordsTheSampleConventionAndTrainsFourModels) {
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / ("softloop-trainer-bus-" + std::to_string(getpid()));
+  std::filesystem::remove_all(out);
+  control::TrainerNodeOptions to;
+  to.babble_duration_s = 3.0;
+  to.epochs = 2;
+  to.hidden_forward = 4;
+  to.hidden_inverse = 4;
+  to.out_dir = out.string();
+  control::TrainerNode trainer({Eigen::VectorXd::Zero(3), Eigen::VectorXd::Constant(3, 3.0)}, to);
+  babble(trainer, 10'000'000, 3.0);
+  if (HasFatalFailure()) return;
   EXPECT_TRUE(trainer.babbling_done());
   EXPECT_EQ(trainer.counters().commands_published, 300);
   EXPECT_EQ(trainer.counters().samples_recorded, 300);
@@ -103,6 +113,34 @@ TEST(TrainerBus, BabblingRecordsTheSampleConventionAndTrainsFourModels) {
   EXPECT_EQ(m.forward2.kind, learn::ModelKind::forward2);
   EXPECT_EQ(trainer.counters().train_wall_ms.size(), 4u);
   std::filesystem::remove_all(out);
+}
+
+// A TRAIN phase's longer macro step (time.train_step_s): with h = 100 ms = 10 T the trainer publishes each
+// step's ten commands ahead, stamped with their instants (and a 20 ms actuation latency), and the physics applies
+// each at its instant inside the step: the dataset is the one of h = T = 10 ms, bit for bit, in a tenth of the
+// barriers. The run lasts until the step after the one that records the last instant (2.99 s): 3.1 s. With
+// states at 50 Hz a command instant falls between two states, where the physics splits its integration.
+TEST(TrainerBus, ALongerStepRecordsTheSameDatasetBitForBit) {
+  control::TrainerNodeOptions to;
+  to.babble_duration_s = 3.0;
+  to.latency_ns = 20'000'000;
+  for (const double state_rate_hz : {100.0, 50.0}) {
+    control::TrainerNode fine({Eigen::VectorXd::Zero(3), Eigen::VectorXd::Constant(3, 3.0)}, to);
+    control::TrainerNode coarse({Eigen::VectorXd::Zero(3), Eigen::VectorXd::Constant(3, 3.0)}, to);
+    babble(fine, 10'000'000, 3.0, state_rate_hz);
+    babble(coarse, 100'000'000, 3.1, state_rate_hz);
+    if (HasFatalFailure()) return;
+    EXPECT_TRUE(coarse.babbling_done());
+    EXPECT_EQ(coarse.counters().samples_recorded, fine.counters().samples_recorded);
+    EXPECT_EQ(coarse.counters().samples_skipped, fine.counters().samples_skipped);
+    EXPECT_EQ(coarse.counters().stale_samples, fine.counters().stale_samples);
+    EXPECT_EQ(coarse.counters().commands_published, 300);
+    const learn::Dataset a = fine.dataset(), b = coarse.dataset();
+    ASSERT_EQ(a.n_samples(), b.n_samples());
+    EXPECT_TRUE(a.tension == b.tension) << "the babbling tensions differ";
+    EXPECT_TRUE(a.tip_position == b.tip_position)
+        << state_rate_hz << " Hz states: max difference " << (a.tip_position - b.tip_position).cwiseAbs().maxCoeff() << " m";
+  }
 }
 
 }  // namespace

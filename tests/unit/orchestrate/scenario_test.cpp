@@ -179,6 +179,32 @@ TEST_F(ScenarioTest, ALatencyMustBeAWholeNumberOfMacroSteps) {
             std::string::npos);
 }
 
+// time.train_step_s: a TRAIN phase's macro step (the babbling's commands go out a step ahead), a whole number of
+// macro steps, in lockstep only, with at most 256 samples of a topic per step; the physics runs the phase with it,
+// a TRACK phase with macro_step_s, and the TRAIN phase lasts until the step after the one of its last instant.
+TEST_F(ScenarioTest, ATrainPhaseMayTakeALongerStep) {
+  const std::string head = R"(robot_model: "arm.pbtxt" results_dir: "o" )";
+  const std::string phases = R"(phases { name: "t" kind: TRAIN } phases { name: "p" kind: TRACK })";
+  EXPECT_EQ(error_of(head + "time { train_step_s: 0.025 } " + phases),
+            "s.pbtxt: time.train_step_s = 0.025: must be a whole multiple of time.macro_step_s = 0.01 s");
+  EXPECT_EQ(error_of(head + "time { train_step_s: 0 } " + phases), "s.pbtxt: time.train_step_s = 0: must be a positive number");
+  EXPECT_NE(error_of(head + "time { mode: REAL_TIME train_step_s: 0.5 } " + phases).find("only in LOCKSTEP mode"),
+            std::string::npos);
+  EXPECT_EQ(error_of(head + "time { train_step_s: 3 } " + phases),
+            "s.pbtxt: phases[0].processes.physics.rate_hz = 100: gives 300 samples per step of time.train_step_s = 3 s: at "
+            "most 256 fit a writer's history");
+  const auto s = parse(head + "time { train_step_s: 0.5 } " + phases);
+  EXPECT_DOUBLE_EQ(phase_step_s(s, s.phases(0)), 0.5);
+  EXPECT_DOUBLE_EQ(phase_step_s(s, s.phases(1)), 0.01);
+  // 7000 instants, the last at 69.99 s, recorded at the step of 70 s; the run ends one step later
+  EXPECT_DOUBLE_EQ(phase_duration_s(s, s.phases(0)), 70.5);
+  RunOptions o;
+  o.bin_dir = "/bin";
+  const std::string lines = print_commands(s, o);
+  EXPECT_NE(lines.find("--step 0.5 --duration 70.5"), std::string::npos) << lines;
+  EXPECT_NE(lines.find("--step 0.01 --duration"), std::string::npos) << lines;
+}
+
 // A small trained model file at sample period T (the validation reads only its period).
 std::string model_file(const TempDir& dir, const std::string& name, double T, learn::ModelKind kind) {
   learn::DatasetBuilder b(T, Eigen::VectorXd::Zero(3), Eigen::VectorXd::Constant(3, 3.0), "scenario test");
