@@ -47,7 +47,7 @@ x-bridge: &bridge
 # The command lines, once for both profiles.
 x-commands:
   training-physics: &training-physics
-    ["/softloop/build/bin/softloop-physics", "--domain", "0", "--log-level", "info", "--timeout", "30", "--model", "/softloop/deploy/configs/octopus-1section.pbtxt", "--dynamics", "second", "--state-rate", "100", "--step", "0.01", "--duration", "70", "--participants", "sensing,trainer", "--out", "/results/training/robot_state.csv", "--report", "/results/training/physics.report.json"]
+    ["/softloop/build/bin/softloop-physics", "--domain", "0", "--log-level", "info", "--timeout", "30", "--model", "/softloop/deploy/configs/octopus-1section.pbtxt", "--dynamics", "second", "--state-rate", "100", "--step", "0.5", "--duration", "70.5", "--participants", "sensing,trainer", "--out", "/results/training/robot_state.csv", "--report", "/results/training/physics.report.json"]
   training-sensing: &training-sensing
     ["/softloop/build/bin/softloop-sensing", "--domain", "0", "--log-level", "info", "--timeout", "30", "--rate", "100", "--latency", "0", "--jitter", "0", "--noise-sigma", "0", "--drop", "0", "--seed", "6046679381703208637", "--report", "/results/training/sensing.report.json"]
   training-trainer: &training-trainer
