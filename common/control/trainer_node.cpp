@@ -70,7 +70,7 @@ void TrainerNode::babbling_tension(cosim::SimTime t_i) {
 //     command of t_k; with h > T (a TRAIN phase's longer step) the step's commands go out before its states are
 //     integrated, which babbling allows: B(t) does not depend on what is measured.
 void TrainerNode::on_step(const cosim::StepInputs& in, cosim::StepOutputs& out) {
-  poses_.insert(poses_.end(), in.poses.begin(), in.poses.end());  // by delivery time, step after step
+  for (const auto& p : in.poses) poses_.push_back({p.delivery_time_ns, p.position});  // by delivery time
   while (next_record_ < n_samples_ && grid_.time_of(next_record_) <= in.t) {
     const cosim::SimTime t_i = grid_.time_of(next_record_);
     while (!poses_.empty() && poses_.front().delivery_time_ns <= t_i) {

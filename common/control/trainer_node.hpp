@@ -17,6 +17,7 @@
 // phase, whose run ends with the babbling) the service calls train_and_write() after the run and the model
 // files are the result.
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -86,16 +87,20 @@ class TrainerNode {
   static cosim::ParticipantOptions participant_options(const std::string& robot_id);
 
  private:
+  void babbling_tension(cosim::SimTime t_i);
+
   TendonRange range_;
   TrainerNodeOptions options_;
   learn::BabblingSignal signal_;
   cosim::RateGrid grid_;
   std::int64_t n_samples_;
-  void babbling_tension(cosim::SimTime t_i);
-
   std::int64_t next_record_ = 0;     // the next instant to record
   std::int64_t next_command_ = 0;    // the next instant whose command is to be published
-  std::deque<cosim::PoseMeasurement> poses_;  // delivered, not yet the newest at a recorded instant
+  struct Delivered {
+    cosim::SimTime delivery_time_ns;  // [ns]
+    std::array<double, 3> position;   // [m]
+  };
+  std::deque<Delivered> poses_;      // delivered, not yet the newest at a recorded instant
   std::optional<std::array<double, 3>> x_latest_;
   bool x_used_ = false;
   learn::DatasetBuilder data_;       // the recorded samples (tau_i, x_i)

@@ -42,7 +42,7 @@ ReaderChoice choose_reader_qos_from_readers(const std::vector<WriterQos>& reader
 // The reader of a rate measurement (softloop-topic hz): BEST_EFFORT VOLATILE, whatever the writers offer, with a
 // note when that is weaker than `matched`. It measures the stream as it arrives and takes no part in it: no
 // acknowledgements and no repairs (a writer never waits for it), no history burst from a transient-local writer
-// in its periods, and a third of a reliable reader's CPU (hz_cpu.sh: Fast DDS 2.9 as Debian builds it runs its
+// in its periods, and less than half a reliable reader's CPU (hz_cpu.sh: Fast DDS 2.9 as Debian builds it runs its
 // reliable reader's assertions, 8 gettid system calls per sample). What it loses shows as sequence gaps.
 ReaderChoice live_only(ReaderChoice matched);
 

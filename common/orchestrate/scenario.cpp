@@ -197,8 +197,8 @@ void validate(const Scenario& s, const Check& c) {
     c.fail("time.macro_step_s", Check::num(t.macro_step_s()), "must be a whole number of nanoseconds");
   }
   if (t.has_train_step_s()) {
-    const double n = t.train_step_s() / t.macro_step_s();
     c.positive("time.train_step_s", t.train_step_s());
+    const double n = t.train_step_s() / t.macro_step_s();
     if (std::abs(n - std::round(n)) > 1e-6) {
       c.fail("time.train_step_s", Check::num(t.train_step_s()),
              "must be a whole multiple of time.macro_step_s = " + Check::num(t.macro_step_s()) + " s");
@@ -402,7 +402,7 @@ double phase_duration_s(const Scenario& s, const Phase& phase) {
     // the last instant t_{n-1} is recorded at the first step t_k >= t_{n-1}, which must not be the run's end
     const std::int64_t n = std::llround(babble * p.trainer().rate_hz());
     const cosim::SimTime last = cosim::RateGrid::from_hz(p.trainer().rate_hz(), "trainer rate").time_of(n - 1);
-    const std::int64_t h = std::llround(s.time().train_step_s() * 1e9);
+    const std::int64_t h = std::llround(phase_step_s(s, phase) * 1e9);
     const std::int64_t steps = (last + h - 1) / h + 1;
     return std::max(babble, static_cast<double>(steps * h) * 1e-9);
   }

@@ -240,6 +240,8 @@ int listen(Observer& obs, const std::string& verb, const Options& o, TopicSummar
       batch.swap(queue);
     }
     for (auto& r : batch) {
+      // every sample received counts, before the robot filter: sequence numbers are per writer, not per robot
+      (void)gaps.observe(*r.writer_guid, r.sequence);
       std::optional<DecodedSample> d;
       if (need_decode) {
         try {
@@ -254,7 +256,6 @@ int listen(Observer& obs, const std::string& verb, const Options& o, TopicSummar
         }
       }
       ++n;
-      (void)gaps.observe(*r.writer_guid, r.sequence);
       source.push_back(r.source_ns);
       reception.push_back(r.reception_ns);
       bytes.push_back(r.bytes.size());

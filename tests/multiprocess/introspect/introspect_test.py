@@ -296,7 +296,8 @@ def case_replay_real_time():
         pub.communicate(timeout=30)
         time.sleep(0.5)
         stop(rec)
-        hz = start([TOPIC_BIN, "hz", "probe/Reading", "--domain", str(DOMAIN), "--duration", "2.5"])
+        # every sample: the reliable reader (hz's default, best effort, may miss the first ones while it matches)
+        hz = start([TOPIC_BIN, "hz", "probe/Reading", "--domain", str(DOMAIN), "--duration", "2.5", "--reliable"])
         r = run([os.path.join(BIN, "softloop-replay"), db, "--domain", str(DOMAIN), "--topics", "probe/Reading",
                  "--rate", "2", "--wait", "10"])
         s = last_json(r.stdout)
