@@ -34,7 +34,8 @@ HEADER = """\
 #         use the UDP-only profile of deploy/dds/softloop-profiles.xml.
 # Service `results` makes the phase folders first. A phase's services start once every process of the phase
 # before it (its recorder aside) has exited with code 0 (service_completed_successfully).
-# Each phase's recorder (softloop-record) keeps every sample in /results/PHASE/recording.db until it is stopped
+# Each phase's recorder (softloop-record) starts first (the others wait until it is healthy: on the domain, its
+# --ready-file written) and keeps every sample in /results/PHASE/recording.db until it is stopped
 # (SIGTERM: `docker-compose stop PHASE-recorder`) when its phase is over, as softloop-run does itself; one left
 # running also records the phases after its own. deploy/compose-test.sh runs it all for real.
 """
@@ -124,12 +125,20 @@ def generate(run, scenario, root, domain, security=None):
         for k, phase in enumerate(phases):
             before = [] if k == 0 else [f"{phases[k - 1]}-{p}" for ph, p, _ in procs
                                         if ph == phases[k - 1] and p != "recorder"]
-            for ph, process, _ in procs:
+            recorder = [argv for ph, p, argv in procs if ph == phase and p == "recorder"]
+            for ph, process, argv in procs:
                 if ph != phase:
                     continue
                 lines += [f"  {prefix}{phase}-{process}:", f"    <<: *{anchor}", f"    command: *{phase}-{process}"]
+                if process == "recorder":
+                    # healthy once on the domain (its --ready-file exists): the phase's others start after it
+                    ready = argv[argv.index("--ready-file") + 1]
+                    lines += ["    healthcheck:", f"      test: {flow(['CMD', 'test', '-e', ready])}",
+                              "      interval: 1s", "      timeout: 1s", "      retries: 60"]
                 lines.append("    depends_on:")
                 lines += ["      results:", "        condition: service_completed_successfully"]
+                if recorder and process != "recorder":
+                    lines += [f"      {prefix}{phase}-recorder:", "        condition: service_healthy"]
                 for s in before:
                     lines += [f"      {prefix}{s}:", "        condition: service_completed_successfully"]
                 for s in extra:

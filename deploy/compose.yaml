@@ -15,7 +15,8 @@
 #         use the UDP-only profile of deploy/dds/softloop-profiles.xml.
 # Service `results` makes the phase folders first. A phase's services start once every process of the phase
 # before it (its recorder aside) has exited with code 0 (service_completed_successfully).
-# Each phase's recorder (softloop-record) keeps every sample in /results/PHASE/recording.db until it is stopped
+# Each phase's recorder (softloop-record) starts first (the others wait until it is healthy: on the domain, its
+# --ready-file written) and keeps every sample in /results/PHASE/recording.db until it is stopped
 # (SIGTERM: `docker-compose stop PHASE-recorder`) when its phase is over, as softloop-run does itself; one left
 # running also records the phases after its own. deploy/compose-test.sh runs it all for real.
 version: "3.9"
@@ -53,7 +54,7 @@ x-commands:
   training-trainer: &training-trainer
     ["/softloop/build/bin/softloop-trainer", "--domain", "0", "--log-level", "info", "--timeout", "30", "--robot-model", "/softloop/deploy/configs/octopus-1section.pbtxt", "--rate", "100", "--latency", "0", "--duration", "70", "--epochs", "100", "--hidden-forward", "40", "--hidden-inverse", "30", "--divide", "random", "--seed", "4014835398188139893", "--out", "/results/training/models", "--report", "/results/training/trainer.report.json", "--progress", "/results/training/progress"]
   training-recorder: &training-recorder
-    ["/softloop/build/bin/softloop-record", "--domain", "0", "--log-level", "warn", "--out", "/results/training/recording.db"]
+    ["/softloop/build/bin/softloop-record", "--domain", "0", "--log-level", "warn", "--out", "/results/training/recording.db", "--ready-file", "/results/training/recorder.ready"]
   closed_loop-physics: &closed_loop-physics
     ["/softloop/build/bin/softloop-physics", "--domain", "0", "--log-level", "info", "--timeout", "30", "--model", "/softloop/deploy/configs/octopus-1section.pbtxt", "--dynamics", "second", "--state-rate", "100", "--step", "0.01", "--duration", "20.01", "--participants", "sensing,planner,controller", "--out", "/results/closed_loop/robot_state.csv", "--report", "/results/closed_loop/physics.report.json"]
   closed_loop-sensing: &closed_loop-sensing
@@ -63,7 +64,7 @@ x-commands:
   closed_loop-controller: &closed_loop-controller
     ["/softloop/build/bin/softloop-controller", "--domain", "0", "--log-level", "info", "--timeout", "30", "--robot-model", "/softloop/deploy/configs/octopus-1section.pbtxt", "--law", "mpc", "--model", "/results/training/models/forward2.pb", "--rate", "100", "--latency", "0", "--mode", "closed", "--start-delay", "0", "--measurement-timeout", "0.05", "--on-loss", "hold", "--mpc-horizon", "10", "--mpc-moves", "3", "--mpc-rate-weight", "1", "--mpc-disturbance-gain", "0.1", "--mpc-iterations", "4", "--mpc-extrapolate", "true", "--commands-csv", "/results/closed_loop/commands.csv", "--report", "/results/closed_loop/controller.report.json"]
   closed_loop-recorder: &closed_loop-recorder
-    ["/softloop/build/bin/softloop-record", "--domain", "0", "--log-level", "warn", "--out", "/results/closed_loop/recording.db"]
+    ["/softloop/build/bin/softloop-record", "--domain", "0", "--log-level", "warn", "--out", "/results/closed_loop/recording.db", "--ready-file", "/results/closed_loop/recorder.ready"]
 
 services:
   results:
@@ -77,21 +78,32 @@ services:
     depends_on:
       results:
         condition: service_completed_successfully
+      training-recorder:
+        condition: service_healthy
   training-sensing:
     <<: *host
     command: *training-sensing
     depends_on:
       results:
         condition: service_completed_successfully
+      training-recorder:
+        condition: service_healthy
   training-trainer:
     <<: *host
     command: *training-trainer
     depends_on:
       results:
         condition: service_completed_successfully
+      training-recorder:
+        condition: service_healthy
   training-recorder:
     <<: *host
     command: *training-recorder
+    healthcheck:
+      test: ["CMD", "test", "-e", "/results/training/recorder.ready"]
+      interval: 1s
+      timeout: 1s
+      retries: 60
     depends_on:
       results:
         condition: service_completed_successfully
@@ -101,6 +113,8 @@ services:
     depends_on:
       results:
         condition: service_completed_successfully
+      closed_loop-recorder:
+        condition: service_healthy
       training-physics:
         condition: service_completed_successfully
       training-sensing:
@@ -113,6 +127,8 @@ services:
     depends_on:
       results:
         condition: service_completed_successfully
+      closed_loop-recorder:
+        condition: service_healthy
       training-physics:
         condition: service_completed_successfully
       training-sensing:
@@ -125,6 +141,8 @@ services:
     depends_on:
       results:
         condition: service_completed_successfully
+      closed_loop-recorder:
+        condition: service_healthy
       training-physics:
         condition: service_completed_successfully
       training-sensing:
@@ -137,6 +155,8 @@ services:
     depends_on:
       results:
         condition: service_completed_successfully
+      closed_loop-recorder:
+        condition: service_healthy
       training-physics:
         condition: service_completed_successfully
       training-sensing:
@@ -146,6 +166,11 @@ services:
   closed_loop-recorder:
     <<: *host
     command: *closed_loop-recorder
+    healthcheck:
+      test: ["CMD", "test", "-e", "/results/closed_loop/recorder.ready"]
+      interval: 1s
+      timeout: 1s
+      retries: 60
     depends_on:
       results:
         condition: service_completed_successfully
@@ -167,6 +192,8 @@ services:
     depends_on:
       results:
         condition: service_completed_successfully
+      bridge-training-recorder:
+        condition: service_healthy
       discovery:
         condition: service_started
   bridge-training-sensing:
@@ -175,6 +202,8 @@ services:
     depends_on:
       results:
         condition: service_completed_successfully
+      bridge-training-recorder:
+        condition: service_healthy
       discovery:
         condition: service_started
   bridge-training-trainer:
@@ -183,11 +212,18 @@ services:
     depends_on:
       results:
         condition: service_completed_successfully
+      bridge-training-recorder:
+        condition: service_healthy
       discovery:
         condition: service_started
   bridge-training-recorder:
     <<: *bridge
     command: *training-recorder
+    healthcheck:
+      test: ["CMD", "test", "-e", "/results/training/recorder.ready"]
+      interval: 1s
+      timeout: 1s
+      retries: 60
     depends_on:
       results:
         condition: service_completed_successfully
@@ -199,6 +235,8 @@ services:
     depends_on:
       results:
         condition: service_completed_successfully
+      bridge-closed_loop-recorder:
+        condition: service_healthy
       bridge-training-physics:
         condition: service_completed_successfully
       bridge-training-sensing:
@@ -213,6 +251,8 @@ services:
     depends_on:
       results:
         condition: service_completed_successfully
+      bridge-closed_loop-recorder:
+        condition: service_healthy
       bridge-training-physics:
         condition: service_completed_successfully
       bridge-training-sensing:
@@ -227,6 +267,8 @@ services:
     depends_on:
       results:
         condition: service_completed_successfully
+      bridge-closed_loop-recorder:
+        condition: service_healthy
       bridge-training-physics:
         condition: service_completed_successfully
       bridge-training-sensing:
@@ -241,6 +283,8 @@ services:
     depends_on:
       results:
         condition: service_completed_successfully
+      bridge-closed_loop-recorder:
+        condition: service_healthy
       bridge-training-physics:
         condition: service_completed_successfully
       bridge-training-sensing:
@@ -252,6 +296,11 @@ services:
   bridge-closed_loop-recorder:
     <<: *bridge
     command: *closed_loop-recorder
+    healthcheck:
+      test: ["CMD", "test", "-e", "/results/closed_loop/recorder.ready"]
+      interval: 1s
+      timeout: 1s
+      retries: 60
     depends_on:
       results:
         condition: service_completed_successfully

@@ -1,9 +1,5 @@
 #include "dds/qos.hpp"
 
-#include <memory>
-
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-
 namespace softloop::dds {
 
 using namespace eprosima::fastdds::dds;
@@ -22,10 +18,17 @@ int history_depth(cosim::Topic topic) {
   }
 }
 
+std::shared_ptr<eprosima::fastdds::rtps::UDPv4TransportDescriptor> udp_transport() {
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->sendBufferSize = kSocketBuffer;
+  udp->receiveBufferSize = kSocketBuffer;
+  return udp;
+}
+
 DomainParticipantQos default_participant_qos() {
   DomainParticipantQos q = PARTICIPANT_QOS_DEFAULT;
   q.transport().use_builtin_transports = false;
-  q.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  q.transport().user_transports.push_back(udp_transport());
   q.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = duration(kParticipantAnnouncement);
   return q;
 }

@@ -4,6 +4,10 @@
 // is as fast as shared memory for softloop's small samples (measured: ~30-50 us best-effort round trips either way), works between containers on
 // a bridge network, and leaves nothing in /dev/shm (Fast DDS 2.9 sometimes leaves sem.fastrtps_port*_mutex
 // files behind after a clean shutdown with SHM). An XML participant profile may turn SHM back on.
+// Its sockets ask for kSocketBuffer of send and receive buffer (the kernel caps it at net.core.rmem_max and
+// wmem_max): a lockstep step publishes a burst (50 states, measurements and commands per 0.5 s babbling step),
+// and a reader starved of CPU for a moment lost datagrams from the 208 KiB default (UDP RcvbufErrors), which a
+// KEEP_LAST writer may no longer hold when the reader asks for them again.
 // All topics: RELIABLE, TRANSIENT_LOCAL (a late joiner gets what it missed: start order is free), KEEP_LAST:
 //   data topics (RobotState … ModelUpdate)  depth 256 per robot   (lockstep needs far fewer per step)
 //   Clock                                   depth 4 per robot     (the physics waits for acks between clocks)
@@ -22,10 +26,13 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include "cosim/messages.hpp"
 
 #include <chrono>
+#include <cstdint>
+#include <memory>
 
 namespace softloop::dds {
 
@@ -34,10 +41,13 @@ inline constexpr std::chrono::milliseconds kLivelinessAnnouncement{250};
 // Participant (SPDP) announcements every 0.5 s instead of Fast DDS's 3 s: a process restarted after a kill -9 (on
 // the ports of the dead one) was at times found by some peers only at their next announcement, 3 s later.
 inline constexpr std::chrono::milliseconds kParticipantAnnouncement{500};
+inline constexpr std::uint32_t kSocketBuffer = 4u << 20;  // [B]
 
 // A std::chrono duration (>= 0) as a DDS Duration_t.
 eprosima::fastrtps::Duration_t duration(std::chrono::nanoseconds d);
 int history_depth(cosim::Topic topic);
+// The UDPv4 transport of every softloop participant (services, softloop-topic, softloop-record, softloop-replay).
+std::shared_ptr<eprosima::fastdds::rtps::UDPv4TransportDescriptor> udp_transport();
 eprosima::fastdds::dds::DomainParticipantQos default_participant_qos();
 eprosima::fastdds::dds::DataWriterQos default_writer_qos(cosim::Topic topic);
 eprosima::fastdds::dds::DataReaderQos default_reader_qos(cosim::Topic topic);

@@ -2,4 +2,4 @@
 # choice (pure), type descriptions and sample text over Fast DDS DynamicTypes, the observing participant.
 softloop_add_library(introspect
   SOURCES stats.cpp reader_qos.cpp type_description.cpp sample_text.cpp cdr_check.cpp raw_type.cpp sample_decoder.cpp observer.cpp
-  DEPS softloop::app softloop::proto softloop::security fastcdr fastrtps OpenSSL::Crypto)
+  DEPS softloop::app softloop::proto softloop::security softloop::dds fastcdr fastrtps OpenSSL::Crypto)

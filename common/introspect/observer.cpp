@@ -15,10 +15,10 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/types/DynamicType.h>
 #include <fastrtps/types/TypeObjectFactory.h>
 
+#include "dds/qos.hpp"
 #include "introspect/raw_type.hpp"
 #include "security/security.hpp"
 #include "introspect/type_description.hpp"
@@ -169,7 +169,7 @@ Observer::Observer(int domain_id, const std::string& name, const std::string& se
   fdds::DomainParticipantQos q = factory->get_default_participant_qos();
   q.name(name);
   q.transport().use_builtin_transports = false;
-  q.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  q.transport().user_transports.push_back(dds::udp_transport());
   if (!security_dir.empty()) security::enable(security_dir, q);
   fdds::StatusMask mask = fdds::StatusMask::none();  // data and matching go to the readers' own listeners
   impl_->participant = factory->create_participant(domain_id, q, impl_.get(), mask);
@@ -279,6 +279,10 @@ std::optional<Subscription> Observer::subscribe(const std::string& topic, OnSamp
   rq.resource_limits().max_samples = 64 * 4096;
   rq.resource_limits().allocated_samples = 256;
   rq.data_sharing().off();
+  // each payload sized to its sample as it arrives: the default preallocates allocated_samples payloads of the
+  // type's announced maximum, ~30 ms of memset per reader here, and a recorder subscribing 7 topics missed the
+  // first steps of a fast lockstep run
+  rq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
   reader->reader = reader->subscriber->create_datareader(dds_topic, rq, reader.get(), fdds::StatusMask::all());
   if (!reader->reader) throw std::runtime_error("topic " + topic + ": cannot create a DataReader (" + s.qos.text() + ")");
   std::lock_guard lock(impl_->mutex);

@@ -25,6 +25,7 @@ std::string PhaseFiles::report(const std::string& d, const std::string& p) {
 std::string PhaseFiles::log(const std::string& d, const std::string& p) { return (fs::path(d) / (p + ".log")).string(); }
 std::string PhaseFiles::progress(const std::string& d) { return (fs::path(d) / "progress").string(); }
 std::string PhaseFiles::recording(const std::string& d) { return (fs::path(d) / "recording.db").string(); }
+std::string PhaseFiles::recorder_ready(const std::string& d) { return (fs::path(d) / "recorder.ready").string(); }
 
 bool records(const Scenario& s) { return !s.has_record() || s.record(); }
 
@@ -165,7 +166,8 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
   if (records(s)) {  // every topic of the phase; stopped with SIGTERM when the phase ends (it commits and exits 0)
     std::vector<std::string> a{(fs::path(ctx.bin_dir) / "softloop-record").string(), "--domain",
                                std::to_string(ctx.domain), "--log-level", "warn", "--out",
-                               PhaseFiles::recording(ctx.phase_dir)};
+                               PhaseFiles::recording(ctx.phase_dir), "--ready-file",
+                               PhaseFiles::recorder_ready(ctx.phase_dir)};
     security(a, ctx, "record");
     spec("recorder", a);
   }

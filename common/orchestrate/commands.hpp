@@ -41,6 +41,7 @@ struct PhaseFiles {
   static std::string log(const std::string& phase_dir, const std::string& process);
   static std::string progress(const std::string& phase_dir);  // "sim_time_s" written by planner / trainer
   static std::string recording(const std::string& phase_dir);  // recorder: every sample of the phase (SQLite)
+  static std::string recorder_ready(const std::string& phase_dir);  // recorder: exists while it records
 };
 
 // Per-process seeds, derived from the scenario's: the same in every phase, so TRACK phases share their paths.
@@ -50,7 +51,8 @@ std::uint64_t process_seed(std::uint64_t scenario_seed, const std::string& proce
 ProcessSpec floor_command(const PhaseContext& ctx);
 
 // The phase's processes: physics first, then the others, last the recorder when the scenario records
-// (Scenario.record, default true; softloop-run starts it first, so that it is subscribed before the others publish).
+// (Scenario.record, default true; softloop-run starts it first and the others once its --ready-file exists, so that
+// their discovery finds it and it is subscribed before they publish).
 std::vector<ProcessSpec> phase_commands(const scenario::Scenario& s, const scenario::Phase& phase,
                                         const PhaseContext& ctx);
 

@@ -107,6 +107,23 @@ void record_pid(const RunOptions& o, const std::string& phase, const ProcessGrou
   out << p.pid << " " << phase << " " << p.name << std::endl;
 }
 
+// Returns once the recorder's ready file exists; throws std::runtime_error when the recorder exits first, when
+// `timeout_s` passes, or on SIGINT/SIGTERM.
+void await_recorder(ProcessGroup& group, const std::string& ready_file, double timeout_s) {
+  const auto give_up = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!fs::exists(ready_file)) {
+    for (const ProcessStatus& p : group.poll()) {
+      if (p.name == "recorder") throw std::runtime_error("the recorder " + p.describe() + " before recording; log " + p.log_path);
+    }
+    if (app::stop_requested()) throw std::runtime_error("interrupted while waiting for the recorder");
+    if (Clock::now() > give_up) {
+      throw std::runtime_error("the recorder did not write " + ready_file + " within " + std::to_string(timeout_s) +
+                               " s (time.step_timeout_s)");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
 std::string failure_text(const std::string& phase, const ProcessStatus& p) {
   std::string text = "phase " + phase + ": process " + p.name + " (pid " + std::to_string(p.pid) + ") " +
                      p.describe() + "; log " + p.log_path;
@@ -150,11 +167,13 @@ PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const Ph
   ProcessGroup group;
   std::vector<ProcessSpec> specs = phase_commands(s, phase, ctx);
   try {
-    // the recorder first: subscribed before anything is published
+    // the recorder first, the others once it is on the domain: their discovery finds it as they start, and it
+    // is subscribed before the run's first step (the lockstep master waits for discovery before it)
     for (const auto& spec : specs) {
       if (spec.name == "recorder") {
         group.start(spec);
         record_pid(o, phase.name(), group);
+        await_recorder(group, PhaseFiles::recorder_ready(ctx.phase_dir), time.step_timeout_s());
       }
     }
     for (const auto& spec : specs) {

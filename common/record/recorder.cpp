@@ -1,6 +1,10 @@
 #include "record/recorder.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -29,6 +33,33 @@ struct Topic {
   std::unique_ptr<introspect::SampleDecoder> decoder;
 };
 
+// `path` exists for this object's lifetime (nothing when empty): written whole under a temporary name, then
+// renamed, so that its existence is the signal.
+class ReadyFile {
+ public:
+  explicit ReadyFile(std::string path) : path_(std::move(path)) {
+    if (path_.empty()) return;
+    const std::string tmp = path_ + ".tmp";
+    {
+      std::ofstream f(tmp);
+      f << "recording " << getpid() << "\n";
+      if (!f) throw std::runtime_error("cannot write the ready file " + tmp);
+    }
+    std::error_code e;
+    std::filesystem::rename(tmp, path_, e);
+    if (e) throw std::runtime_error("cannot rename " + tmp + " to " + path_ + ": " + e.message());
+  }
+  ~ReadyFile() {
+    std::error_code e;
+    if (!path_.empty()) std::filesystem::remove(path_, e);
+  }
+  ReadyFile(const ReadyFile&) = delete;
+  ReadyFile& operator=(const ReadyFile&) = delete;
+
+ private:
+  std::string path_;
+};
+
 }  // namespace
 
 bool topic_matches(const std::vector<std::string>& filters, const std::string& topic) {
@@ -46,6 +77,7 @@ introspect::RecordSummary record(const RecorderOptions& o, const std::function<b
   std::mutex queue_mutex;
   std::vector<introspect::Received> queue, batch;
   introspect::Observer observer(o.domain_id, "softloop-record", o.security_dir);
+  const ReadyFile ready(o.ready_file);
   std::map<std::string, Topic> topics;
   std::set<std::string> refused;
   GapDetector gaps;
@@ -112,7 +144,9 @@ introspect::RecordSummary record(const RecorderOptions& o, const std::function<b
       t.decoder = std::make_unique<introspect::SampleDecoder>(s->type);
       topics.emplace(s->topic, std::move(t));
       if (log) {
-        *log << "recording " << s->topic << " (" << s->type_name << ", " << s->qos.text() << ")" << std::endl;
+        *log << "recording " << s->topic << " (" << s->type_name << ", " << s->qos.text() << "), "
+             << std::chrono::duration_cast<std::chrono::milliseconds>(SteadyClock::now() - t0).count()
+             << " ms after the start" << std::endl;
         for (const auto& n : s->qos.notes) *log << "  " << n << std::endl;
       }
     }

@@ -5,7 +5,9 @@
 // or `commit_max` samples. Gaps in a writer's sequence numbers are stored and counted (record/gaps.hpp). On stop
 // (stop_requested(), or `duration_s`) it first takes what is still arriving (until nothing has for 50 ms, at most
 // 1 s: a stop often comes just after the writers left), then deletes the readers and commits what they delivered:
-// a recording stopped by SIGINT/SIGTERM is complete up to that moment.
+// a recording stopped by SIGINT/SIGTERM is complete up to that moment. `ready_file`, when given, exists while
+// the recorder's participant is on the domain (written once it is, removed when recording ends), so that whoever
+// starts the recorder can start the writers only after it: their discovery then finds it at once.
 
 #include <chrono>
 #include <functional>
@@ -26,6 +28,7 @@ struct RecorderOptions {
   std::size_t commit_max = 20000;                // most samples in one transaction
   std::string command;                           // stored in metadata
   std::string security_dir;                      // DDS Security identity folder; empty: unsecured
+  std::string ready_file;                        // written once recording, removed at the end; empty: none
 };
 
 // `log`: one line per subscribed topic and per gap (nullptr: quiet). Throws std::runtime_error on a store or

@@ -19,6 +19,10 @@
       <transport_descriptor>
         <transport_id>softloop_udp</transport_id>
         <type>UDPv4</type>
+        <!-- dds::kSocketBuffer (common/dds/qos.hpp): room for a lockstep step's burst (the kernel caps it at
+             net.core.rmem_max / wmem_max) -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="softloop.participant">

@@ -1,5 +1,5 @@
 // softloop-record: every sample of a DDS domain's topics into SQLite (record/recorder.hpp, record/store.hpp).
-//   softloop-record --domain N --out FILE.db [--topics A,B] [--duration S]   record until SIGINT/SIGTERM
+//   softloop-record --domain N --out FILE.db [--topics A,B] [--duration S] [--ready-file F]   record until SIGINT/SIGTERM
 //   softloop-record info FILE.db                                            topics, types, counts, gaps
 //   softloop-record export FILE.db --csv DIR [--topics A,B]                 one CSV per topic
 // The last stdout line is a JSON summary (introspect.RecordSummary of idl/introspect.proto).
@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
   cli.add_option("--topics", o.topics, "topics to record (default: all), e.g. softloop/RobotState,PoseMeasurement")->delimiter(',');
   cli.add_option("--security", o.security_dir, "DDS Security identity folder (deploy/security/make-security.sh), e.g. SEC/record")
       ->check(CLI::ExistingDirectory);
+  cli.add_option("--ready-file", o.ready_file, "exists while recording: written once on the domain, removed at the end");
   cli.add_option("--duration", o.duration_s, "[s] record this long (default: until SIGINT/SIGTERM)")->check(CLI::NonNegativeNumber);
   auto* info_cmd = cli.add_subcommand("info", "topics, types, message counts and gaps of a recording");
   info_cmd->add_option("file", info_file, "recording")->required()->check(CLI::ExistingFile);

@@ -17,7 +17,6 @@
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/types/DynamicPubSubType.h>
 #include <spdlog/spdlog.h>
 
@@ -25,6 +24,7 @@
 #include "app/shutdown.hpp"
 #include "cosim/participant.hpp"
 #include "dds/cli.hpp"
+#include "dds/qos.hpp"
 #include "introspect/raw_type.hpp"
 #include "introspect/type_description.hpp"
 #include "record/recorder.hpp"
@@ -79,7 +79,7 @@ int real_time(const record::Store& store, int domain, const std::vector<std::str
   fdds::DomainParticipantQos pq = factory->get_default_participant_qos();
   pq.name("softloop-replay");
   pq.transport().use_builtin_transports = false;
-  pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  pq.transport().user_transports.push_back(softloop::dds::udp_transport());
   fdds::DomainParticipant* p = factory->create_participant(domain, pq);
   if (!p) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
   fdds::Publisher* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);

@@ -132,6 +132,12 @@ TEST(DdsProfiles, XmlProfilesLoadAndAgreeWithTheQosInCode) {
   fdds::DomainParticipantQos pq;
   ASSERT_EQ(factory->get_participant_qos_from_profile("softloop.participant", pq), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
   EXPECT_FALSE(pq.transport().use_builtin_transports);
+  ASSERT_EQ(pq.transport().user_transports.size(), 1u);
+  const auto* udp = dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(
+      pq.transport().user_transports.front().get());
+  ASSERT_NE(udp, nullptr);
+  EXPECT_EQ(udp->receiveBufferSize, udp_transport()->receiveBufferSize);
+  EXPECT_EQ(udp->sendBufferSize, udp_transport()->sendBufferSize);
   EXPECT_EQ(pq.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod,
             default_participant_qos().wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod);
   auto* participant = factory->create_participant(free_domain(), fdds::PARTICIPANT_QOS_DEFAULT);

@@ -248,13 +248,15 @@ def case_gap_detection():
 
 def case_sigint_during_recording():
     with tempfile.TemporaryDirectory() as d:
-        db = os.path.join(d, "s.db")
+        db, ready = os.path.join(d, "s.db"), os.path.join(d, "recorder.ready")
         pub = probe("--rate", "1000", "--count", "0", "--wait", "0")
-        rec = record(db)
+        rec = record(db, "--ready-file", ready)
         wait_recording(rec)
+        check(os.path.exists(ready), "the ready file exists while it records")
         time.sleep(2.0)
         rc, out, err = stop(rec)  # SIGINT while samples keep arriving
         check(rc == 0, "recorder exits 0 (rc %s)" % rc)
+        check(not os.path.exists(ready), "the ready file is removed when recording ends")
         s = json.loads(out.splitlines()[-1])
         n = int(s["messages"]["probe/Reading"])
         check(n >= 1500 and s["gaps"] == "0", "about 2 s at 1 kHz, no gaps: %s" % s)
