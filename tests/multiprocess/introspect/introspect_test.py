@@ -92,8 +92,9 @@ def case_list_info():
 
 
 def case_echo_foreign_type():
-    # transient local: the echo started after the publisher still gets every sample from the writer's history
-    pub = probe("--rate", "200", "--count", "20", "--durability", "transient_local", "--linger", "10", "--wait", "0")
+    # transient local: the echo started after the publisher still gets every sample from the writer's history; the
+    # writer stays (until terminated below) however long discovery takes each of the four echoes
+    pub = probe("--rate", "200", "--count", "20", "--durability", "transient_local", "--linger", "60", "--wait", "0")
     time.sleep(1.0)
     r = run([TOPIC_BIN, "echo", "probe/Reading", "--domain", str(DOMAIN), "--count", "20", "--json"])
     lines = r.stdout.splitlines()
