@@ -199,8 +199,14 @@ class DdsTransport final : public cosim::Transport {
       close();
       throw std::runtime_error("cannot register the robot filter on domain " + std::to_string(domain_id_));
     }
-    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    // the robot's own partition, so that other robots' endpoints do not even match (dds/robot_filter.hpp)
+    const std::string partition = robot_filter_.empty() ? kEveryRobot : robot_partition(robot_filter_);
+    fdds::PublisherQos pq = fdds::PUBLISHER_QOS_DEFAULT;
+    fdds::SubscriberQos sq = fdds::SUBSCRIBER_QOS_DEFAULT;
+    pq.partition().push_back(partition.c_str());
+    sq.partition().push_back(partition.c_str());
+    publisher_ = participant_->create_publisher(pq);
+    subscriber_ = participant_->create_subscriber(sq);
     if (!publisher_ || !subscriber_) {
       close();
       throw std::runtime_error("cannot create a DDS publisher/subscriber on domain " + std::to_string(domain_id_));

@@ -5,6 +5,8 @@
 
 namespace softloop::dds {
 
+std::string robot_partition(std::string_view robot_id) { return "softloop.robot." + std::string(robot_id); }
+
 namespace {
 
 namespace fdds = eprosima::fastdds::dds;

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include <fastdds/dds/topic/IContentFilterFactory.hpp>
@@ -21,6 +22,15 @@ namespace softloop::dds {
 inline constexpr const char* kRobotFilterClass = "SOFTLOOP_ROBOT_ID";
 // The filter expression; its one parameter is the robot id in single quotes, as in DDS-SQL.
 inline constexpr const char* kRobotFilterExpression = "robot_id = %0";
+
+// The DDS partition of a robot's publisher and subscriber (DomainOptions::robot_filter): "softloop.robot.ID".
+// Readers and writers of different robots then do not match at all; the content filter alone still matched every
+// robot's readers with every robot's writers, each writer keeping a reliable session (heartbeats, GAPs for the
+// samples it filters out) with every robot's readers: R² sessions, the publishing CPU of `traffic_bench` growing
+// 2.7x from 5 to 10 robots. kEveryRobot, a wildcard, matches every robot's partition (and the default one):
+// transports without a robot, softloop-topic, softloop-record and softloop-replay use it.
+std::string robot_partition(std::string_view robot_id);
+inline constexpr const char* kEveryRobot = "*";
 
 // The robot_id of a serialized softloop sample (CDR or CDR_LE encapsulation); nullopt when the bytes cannot hold
 // one (unknown encapsulation, a length past the end, no NUL where the length says).

@@ -30,6 +30,9 @@ ReaderChoice weakest(const std::vector<WriterQos>& endpoints, const std::string&
       if (std::find(c.partitions.begin(), c.partitions.end(), p) == c.partitions.end()) c.partitions.push_back(p);
     }
   }
+  if (!c.partitions.empty() && std::find(c.partitions.begin(), c.partitions.end(), "*") == c.partitions.end()) {
+    c.partitions.push_back("*");
+  }
   return c;
 }
 

@@ -6,7 +6,8 @@
 #   OUT/governance.xml, OUT/permissions.xml   the policies as written; *.p7s are the signed copies DDS reads
 #   OUT/<identity>/{identity_ca.pem, cert.pem, key.pem, permissions_ca.pem, governance.p7s, permissions.p7s}
 # Usage: deploy/security/make-security.sh OUT [--days N] [--domains MIN-MAX]
-# Identities and the topics each may publish (every identity may read every softloop topic):
+# Identities and the topics each may publish (every identity may read every softloop topic), in every partition
+# (each robot has its own, dds/robot_filter.hpp):
 #   physics: Clock, RobotState     sensing: PoseMeasurement      controller, cmd, replay: TendonCommand
 #   trainer: TendonCommand, ModelUpdate     planner: Setpoint     ping: Clock, StepAck (the floor measurement)
 #   record, topic: nothing (observers)
@@ -72,9 +73,9 @@ HEAD
     if [ -n "${publishes[$id]}" ]; then
       echo "        <publish><topics>"
       for t in ${publishes[$id]}; do echo "          <topic>softloop/$t</topic>"; done
-      echo "        </topics></publish>"
+      echo "        </topics><partitions><partition>*</partition></partitions></publish>"
     fi
-    echo "        <subscribe><topics><topic>softloop/*</topic></topics></subscribe>"
+    echo "        <subscribe><topics><topic>softloop/*</topic></topics><partitions><partition>*</partition></partitions></subscribe>"
     echo "      </allow_rule>"
     echo "      <default>DENY</default>"
     echo "    </grant>"

@@ -25,6 +25,7 @@
 #include "cosim/participant.hpp"
 #include "dds/cli.hpp"
 #include "dds/qos.hpp"
+#include "dds/robot_filter.hpp"
 #include "introspect/raw_type.hpp"
 #include "introspect/type_description.hpp"
 #include "record/recorder.hpp"
@@ -82,7 +83,9 @@ int real_time(const record::Store& store, int domain, const std::vector<std::str
   pq.transport().user_transports.push_back(softloop::dds::udp_transport());
   fdds::DomainParticipant* p = factory->create_participant(domain, pq);
   if (!p) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
-  fdds::Publisher* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  pub_qos.partition().push_back(softloop::dds::kEveryRobot);  // the recorded samples of every robot reach its readers
+  fdds::Publisher* pub = p->create_publisher(pub_qos);
   std::map<std::int64_t, fdds::DataWriter*> writers;
   std::vector<std::int64_t> ids;
   for (const auto& t : store.topics()) {

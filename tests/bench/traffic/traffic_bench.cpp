@@ -1,6 +1,7 @@
 // traffic_bench: the DDS traffic of R robots at 100 Hz without their physics. Two processes (this one forks):
-//  - the publisher: per robot one participant (softloop::dds transport; a service's writer holds one robot's
-//    instance, and Fast DDS's default resource limits allow a writer 10 instances) that publishes, at every tick
+//  - the publisher: per robot one participant (softloop::dds transport with the robot's id, so in its partition,
+//    as a service's; a service's writer holds one robot's instance, and Fast DDS's default resource limits allow a
+//    writer 10 instances) that publishes, at every tick
 //    of a 1/rate wall-clock grid, one PoseMeasurement and one TendonCommand (robot_id "robotK"), with the
 //    deadline the services offer in real time (kDeadlineSlack periods = 20 ms at 100 Hz, cosim/pacer.hpp);
 //  - the subscriber: per robot one participant with DomainOptions::robot_filter = "robotK" (the content-filtered
@@ -38,6 +39,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include "app/percentiles.hpp"
 #include "cosim/pacer.hpp"
@@ -254,6 +256,12 @@ int main(int argc, char** argv) {
   const std::string discovery = server.empty() ? "simple" : "server " + server;
   std::fprintf(stderr, "traffic_bench: %d robots, discovery: %s\n", o.robots, discovery.c_str());
   o.start_ns = now_ns();
+  // The participants of one process talk over UDP, as the robots' separate processes do: with Fast DDS 2.9's
+  // intraprocess delivery, creating 20 robots' participants deadlocked here (EDP matching a reader against a
+  // writer whose timer was sending it an intraprocess heartbeat, each holding the lock the other waited for).
+  eprosima::fastrtps::LibrarySettingsAttributes library;
+  library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
 
   // fork before any DDS entity exists (no threads yet)
   int to_sub[2], to_pub[2];
@@ -302,6 +310,7 @@ int main(int argc, char** argv) {
       dds::DomainOptions d;
       d.domain_id = o.domain;
       d.participant_name = "traffic-bench-publisher-" + robot_name(r);
+      d.robot_filter = robot_name(r);
       auto t = dds::make_transport(d);
       t->advertise(cosim::Topic::pose_measurement);
       t->advertise(cosim::Topic::tendon_command);

@@ -1,6 +1,6 @@
 /* cyclone_pose_reader: a PoseMeasurement reader of another DDS vendor, Eclipse Cyclone DDS 0.10, its type code
  * generated from idl/softloop.idl by Cyclone's own IDL compiler (idlc). Reads softloop/PoseMeasurement
- * (reliable, transient local, keep all) on a domain and prints every sample as
+ * (reliable, transient local, keep all, partition "*") on a domain and prints every sample as
  * "seq sample_time_ns delivery_time_ns x y z robot_id" with 17 significant digits, until COUNT samples or TIMEOUT s.
  * Exit 0 when COUNT samples arrived, 1 otherwise.
  * usage: cyclone_pose_reader DOMAIN COUNT TIMEOUT_S */
@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
   dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_partition1(qos, "*"); /* every robot's partition ("softloop.robot.ID", dds/robot_filter.hpp) */
   dds_entity_t reader = dds_create_reader(participant, topic, qos, NULL);
   dds_delete_qos(qos);
   if (topic < 0 || reader < 0) {

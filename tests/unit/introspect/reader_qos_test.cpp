@@ -28,14 +28,14 @@ TEST(ReaderQos, OneVolatileWriterMakesTheReaderVolatile) {
   EXPECT_EQ(c.text(), "RELIABLE VOLATILE KEEP_ALL");
 }
 
-TEST(ReaderQos, EveryWritersPartitionOnce) {
+TEST(ReaderQos, EveryWritersPartitionOnceAndTheWildcard) {
   const auto c = choose_reader_qos({{"w1", true, Durability::volatile_, {"a", "b"}}, {"w2", true, Durability::volatile_, {"b", "c"}}});
-  EXPECT_EQ(c.partitions, (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(c.partitions, (std::vector<std::string>{"a", "b", "c", "*"}));  // "*": the partitions of writers to come
 }
 
 TEST(ReaderQos, WithoutWritersTheWeakestReaderRequestMatchesEveryWriterTheReadersWill) {
   const auto strong = choose_reader_qos_from_readers({{"r1", true, Durability::transient_local, {"p"}}});
-  EXPECT_EQ(strong.text(), "RELIABLE TRANSIENT_LOCAL KEEP_ALL partition=p");
+  EXPECT_EQ(strong.text(), "RELIABLE TRANSIENT_LOCAL KEEP_ALL partition=p partition=*");
   ASSERT_EQ(strong.notes.size(), 1u);
   EXPECT_NE(strong.notes[0].find("no writer yet"), std::string::npos);
 
@@ -50,9 +50,9 @@ TEST(ReaderQos, WithoutWritersTheWeakestReaderRequestMatchesEveryWriterTheReader
 TEST(ReaderQos, ARateMeasurementReadsBestEffortVolatileAndSaysWhatItGaveUp) {
   const auto matched = choose_reader_qos({{"w1", true, Durability::transient_local, {"p"}}});
   const auto live = live_only(matched);
-  EXPECT_EQ(live.text(), "BEST_EFFORT VOLATILE KEEP_ALL partition=p");
+  EXPECT_EQ(live.text(), "BEST_EFFORT VOLATILE KEEP_ALL partition=p partition=*");
   ASSERT_EQ(live.notes.size(), 1u);
-  EXPECT_NE(live.notes[0].find("instead of RELIABLE TRANSIENT_LOCAL KEEP_ALL partition=p"), std::string::npos);
+  EXPECT_NE(live.notes[0].find("instead of RELIABLE TRANSIENT_LOCAL KEEP_ALL partition=p partition=*"), std::string::npos);
   EXPECT_NE(live.notes[0].find("--reliable"), std::string::npos);
 
   // nothing to give up: no note
