@@ -4,7 +4,8 @@
 //
 // QoS: built in code (qos.hpp) and overridden by XML profiles of the same names when loaded:
 // FASTRTPS_DEFAULT_PROFILES_FILE (read by load_profiles()) or `profiles_file` (deploy/dds/softloop-profiles.xml).
-// Robots: with DomainOptions::robot_filter, readers see only that robot's samples (DDS content filter on the key).
+// Robots: with DomainOptions::robot_filter, the endpoints are in that robot's partition and readers see only its
+// samples (DDS content filter on the key); without, they are in every robot's (the wildcard partition).
 // Profiles: participant "softloop.participant"; data_writer "softloop.<Topic>.writer"; data_reader
 // "softloop.<Topic>.reader" (e.g. "softloop.RobotState.writer").
 // Received samples that cannot be converted are counted (bad_samples()) and dropped; nothing throws out of a
@@ -24,7 +25,8 @@ struct DomainOptions {
   std::string participant_name = "softloop";  // shown by DDS tools
   std::string security_dir;     // DDS Security identity folder (security/security.hpp); empty: unsecured
   // Only this robot's samples are delivered: every reader reads a ContentFilteredTopic "robot_id = 'ID'", so that
-  // DDS itself (the writer, where it can) drops the other robots' samples. Empty: every robot's samples.
+  // DDS itself (the writer, where it can) drops the other robots' samples; and the publisher and subscriber are in
+  // the robot's partition (dds/robot_filter.hpp), so other robots' endpoints do not match. Empty: every robot's.
   std::string robot_filter;
   // Time on the domain before acting on the first Clock, to see an earlier process of the same name and robot (the
   // later one is refused): the Status of the processes already running arrives within it (discovery over UDP

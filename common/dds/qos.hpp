@@ -8,6 +8,8 @@
 // wmem_max): a lockstep step publishes a burst (50 states, measurements and commands per 0.5 s babbling step),
 // and a reader starved of CPU for a moment lost datagrams from the 208 KiB default (UDP RcvbufErrors), which a
 // KEEP_LAST writer may no longer hold when the reader asks for them again.
+// Partitions: a robot's publisher and subscriber are in its own partition (dds/robot_filter.hpp), set by the
+// transport, not here.
 // All topics: RELIABLE, TRANSIENT_LOCAL (a late joiner gets what it missed: start order is free), KEEP_LAST:
 //   data topics (RobotState … ModelUpdate)  depth 256 per robot   (lockstep needs far fewer per step)
 //   Clock                                   depth 4 per robot     (the physics waits for acks between clocks)
