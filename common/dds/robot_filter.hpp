@@ -27,7 +27,7 @@ inline constexpr const char* kRobotFilterExpression = "robot_id = %0";
 // Readers and writers of different robots then do not match at all; the content filter alone still matched every
 // robot's readers with every robot's writers, each writer keeping a reliable session (heartbeats, GAPs for the
 // samples it filters out) with every robot's readers: R² sessions, the publishing CPU of `traffic_bench` growing
-// 2.7x from 5 to 10 robots. kEveryRobot, a wildcard, matches every robot's partition (and the default one):
+// 2.7x from 5 to 10 robots. kEveryRobot, a wildcard, matches every robot's partition and itself:
 // transports without a robot, softloop-topic, softloop-record and softloop-replay use it.
 std::string robot_partition(std::string_view robot_id);
 inline constexpr const char* kEveryRobot = "*";
