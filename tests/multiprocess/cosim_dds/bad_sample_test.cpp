@@ -23,6 +23,7 @@
 
 #include "dds/convert.hpp"
 #include "dds/dds_transport.hpp"
+#include "dds/robot_filter.hpp"
 #include "introspect/raw_type.hpp"
 #include "introspect/type_description.hpp"
 #include "orchestrate/domain.hpp"
@@ -67,7 +68,9 @@ TEST(DdsTransport, DropsASampleThatDoesNotDecodeAndKeepsReceiving) {
   fdds::TypeSupport ts(new introspect::RawType(type_name, true, 0, dynamic));
   ASSERT_EQ(ts.register_type(p), t::ReturnCode_t::RETCODE_OK);
   fdds::Topic* topic = p->create_topic("softloop/TendonCommand", type_name, fdds::TOPIC_QOS_DEFAULT);
-  fdds::Publisher* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  pub_qos.partition().push_back(kEveryRobot);  // a writer in the default partition reaches no softloop reader
+  fdds::Publisher* pub = p->create_publisher(pub_qos);
   fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
   wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   wq.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;

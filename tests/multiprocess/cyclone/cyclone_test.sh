@@ -22,10 +22,11 @@ unset CYCLONEDDS_URI
 
 "$reader" "$domain" 150 25 > "$tmp/cyclone.txt" 2> "$tmp/cyclone.err" & rpid=$!; pids+=($rpid)
 "$bin/softloop-physics" --domain "$domain" --model "$src/deploy/configs/octopus-1section.pbtxt" --participants sensing \
-  --real-time 1 --duration 4 --log-level warn > "$tmp/physics.log" 2>&1 & ppid=$!; pids+=($ppid)
+  --real-time 1 --duration 8 --log-level warn > "$tmp/physics.log" 2>&1 & ppid=$!; pids+=($ppid)
 "$bin/softloop-sensing" --domain "$domain" --rate 50 --print --log-level warn > "$tmp/sensing.csv" 2> "$tmp/sensing.log" & spid=$!; pids+=($spid)
 sleep 1.5
-"$bin/softloop-topic" echo PoseMeasurement --domain "$domain" --count 5 --json > "$tmp/topic.txt" 2> "$tmp/topic.err" || true
+# the writer lives 6.5 s more, however long discovery takes under load (0.06-3 s measured); --duration: never a hang
+"$bin/softloop-topic" echo PoseMeasurement --domain "$domain" --count 5 --duration 20 --json > "$tmp/topic.txt" 2> "$tmp/topic.err" || true
 wait "$ppid" || { echo "physics failed"; cat "$tmp/physics.log"; exit 1; }
 wait "$spid" || true
 status=0
