@@ -52,7 +52,7 @@ ProcessSpec floor_command(const PhaseContext& ctx);
 
 // The phase's processes: physics first, then the others, last the recorder when the scenario records
 // (Scenario.record, default true; softloop-run starts it first and the others once its --ready-file exists, so that
-// their discovery finds it and it is subscribed before they publish).
+// their discovery finds it and it is subscribed by their first steps).
 std::vector<ProcessSpec> phase_commands(const scenario::Scenario& s, const scenario::Phase& phase,
                                         const PhaseContext& ctx);
 

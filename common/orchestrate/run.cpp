@@ -168,7 +168,7 @@ PhaseResult run_phase(const Scenario& s, const Phase& phase, int index, const Ph
   std::vector<ProcessSpec> specs = phase_commands(s, phase, ctx);
   try {
     // the recorder first, the others once it is on the domain: their discovery finds it as they start, and it
-    // is subscribed before the run's first step (the lockstep master waits for discovery before it)
+    // matches their writers by the run's first steps (their transient-local history covers those)
     for (const auto& spec : specs) {
       if (spec.name == "recorder") {
         group.start(spec);
