@@ -44,9 +44,11 @@ DataWriterQos default_writer_qos(cosim::Topic topic) {
   // A lost datagram is repaired at the next heartbeat: 100 ms instead of Fast DDS's 3 s, so that a lockstep run
   // never stalls for seconds on one loss.
   q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
-  q.liveliness().kind = topic == cosim::Topic::status ? MANUAL_BY_TOPIC_LIVELINESS_QOS : AUTOMATIC_LIVELINESS_QOS;
-  q.liveliness().lease_duration = duration(kLivelinessLease);
-  q.liveliness().announcement_period = duration(kLivelinessAnnouncement);
+  if (topic == cosim::Topic::status) {  // the data writers keep DDS's default: AUTOMATIC, infinite lease (qos.hpp)
+    q.liveliness().kind = MANUAL_BY_TOPIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = duration(kLivelinessLease);
+    q.liveliness().announcement_period = duration(kLivelinessAnnouncement);
+  }
   return q;
 }
 

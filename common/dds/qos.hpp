@@ -15,14 +15,16 @@
 //   Clock                                   depth 4 per robot     (the physics waits for acks between clocks)
 //   StepAck, Status                         depth 4 / 1 per (robot, participant)
 // Writers: synchronous, heartbeat period 100 ms (repairs a lost sample within 0.1 s, not Fast DDS's 3 s).
-// Liveliness, lease kLivelinessLease on every writer: the data writers AUTOMATIC (asserted by their participant
-// every kLivelinessAnnouncement); the Status writer MANUAL_BY_TOPIC, asserted by the transport's own thread every
+// Liveliness: the Status writer has lease kLivelinessLease, MANUAL_BY_TOPIC, asserted by the transport's own thread every
 // kLivelinessAnnouncement (and by every Status written). The Status reader requests MANUAL_BY_TOPIC with the same
 // lease, so the death of a process (kill -9, a crash, a hang of the process) is reported within kLivelinessLease
 // of its last assertion (Transport::on_peer_lost). Why not AUTOMATIC there: in Fast DDS 2.9.1 a reader's
 // AUTOMATIC assertion from any participant renews every AUTOMATIC writer it tracks, so a dead process stays alive
-// as long as another lives (eProsima/Fast-DDS#4373, fixed after 2.9 by #4501). Data readers keep the infinite
-// lease: they match any writer, e.g. softloop-replay's.
+// as long as another lives (eProsima/Fast-DDS#4373, fixed after 2.9 by #4501). The data writers and readers keep
+// DDS's default, AUTOMATIC with an infinite lease: nothing reads a data writer's liveliness, and the 1 s lease they
+// had made every participant assert its liveliness to every other participant every kLivelinessAnnouncement
+// ((2R)² messages for R robots' pairs of processes: with 30 robots in traffic_bench, a third of the publishing CPU
+// and most deadline misses). A reader with the infinite lease matches any writer, e.g. softloop-replay's.
 // Deadline: none by default; in real time the transport sets it per topic (Transport::set_deadline).
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>

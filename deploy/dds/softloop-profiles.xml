@@ -6,10 +6,11 @@
      softloop.<Topic>.writer and softloop.<Topic>.reader (common/dds/dds_transport.hpp).
      Every topic: RELIABLE (lockstep counts every sample), TRANSIENT_LOCAL (a process that starts late still
      gets what was published before it matched: start order is free), KEEP_LAST per instance (robot id,
-     or robot id + participant for StepAck and Status). Liveliness: every writer has a 1 s lease, asserted every
-     0.25 s: AUTOMATIC on data topics, MANUAL_BY_TOPIC on Status (asserted by softloop's transport: common/dds/qos.hpp
-     says why); the Status reader requests MANUAL_BY_TOPIC with the same lease (a dead process is noticed within 1 s);
-     the other readers keep the infinite lease, so that they match any writer. -->
+     or robot id + participant for StepAck and Status). Liveliness: the Status writer has a 1 s lease, MANUAL_BY_TOPIC,
+     asserted every 0.25 s by softloop's transport (common/dds/qos.hpp says why), and its reader requests the same
+     (a dead process is noticed within 1 s); the data writers and readers keep DDS's default (AUTOMATIC, infinite
+     lease): nothing reads their liveliness, and a finite lease made every participant assert it to every other
+     four times a second. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <!-- UDPv4 only: as fast as shared memory here for small samples, works across containers, and leaves
@@ -62,17 +63,6 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
-        <liveliness>
-          <kind>AUTOMATIC</kind>
-          <lease_duration>
-            <sec>1</sec>
-            <nanosec>0</nanosec>
-          </lease_duration>
-          <announcement_period>
-            <sec>0</sec>
-            <nanosec>250000000</nanosec>
-          </announcement_period>
-        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -120,17 +110,6 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
-        <liveliness>
-          <kind>AUTOMATIC</kind>
-          <lease_duration>
-            <sec>1</sec>
-            <nanosec>0</nanosec>
-          </lease_duration>
-          <announcement_period>
-            <sec>0</sec>
-            <nanosec>250000000</nanosec>
-          </announcement_period>
-        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -178,17 +157,6 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
-        <liveliness>
-          <kind>AUTOMATIC</kind>
-          <lease_duration>
-            <sec>1</sec>
-            <nanosec>0</nanosec>
-          </lease_duration>
-          <announcement_period>
-            <sec>0</sec>
-            <nanosec>250000000</nanosec>
-          </announcement_period>
-        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -236,17 +204,6 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
-        <liveliness>
-          <kind>AUTOMATIC</kind>
-          <lease_duration>
-            <sec>1</sec>
-            <nanosec>0</nanosec>
-          </lease_duration>
-          <announcement_period>
-            <sec>0</sec>
-            <nanosec>250000000</nanosec>
-          </announcement_period>
-        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -294,17 +251,6 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
-        <liveliness>
-          <kind>AUTOMATIC</kind>
-          <lease_duration>
-            <sec>1</sec>
-            <nanosec>0</nanosec>
-          </lease_duration>
-          <announcement_period>
-            <sec>0</sec>
-            <nanosec>250000000</nanosec>
-          </announcement_period>
-        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -352,17 +298,6 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
-        <liveliness>
-          <kind>AUTOMATIC</kind>
-          <lease_duration>
-            <sec>1</sec>
-            <nanosec>0</nanosec>
-          </lease_duration>
-          <announcement_period>
-            <sec>0</sec>
-            <nanosec>250000000</nanosec>
-          </announcement_period>
-        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -410,17 +345,6 @@
         <publishMode>
           <kind>SYNCHRONOUS</kind>
         </publishMode>
-        <liveliness>
-          <kind>AUTOMATIC</kind>
-          <lease_duration>
-            <sec>1</sec>
-            <nanosec>0</nanosec>
-          </lease_duration>
-          <announcement_period>
-            <sec>0</sec>
-            <nanosec>250000000</nanosec>
-          </announcement_period>
-        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod>

@@ -24,7 +24,7 @@ using SteadyClock = std::chrono::steady_clock;
 
 const std::string kBin = SOFTLOOP_BIN_DIR;
 const std::string kModel = std::string(SOFTLOOP_SOURCE_DIR) + "/deploy/configs/octopus-1section.pbtxt";
-// The liveliness lease of every softloop writer (common/dds/qos.hpp kLivelinessLease).
+// The liveliness lease of every softloop Status writer (common/dds/qos.hpp kLivelinessLease).
 constexpr auto kLease = 1000ms;
 
 double seconds(SteadyClock::duration d) { return std::chrono::duration<double>(d).count(); }
