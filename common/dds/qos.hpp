@@ -23,8 +23,8 @@
 // as long as another lives (eProsima/Fast-DDS#4373, fixed after 2.9 by #4501). The data writers and readers keep
 // DDS's default, AUTOMATIC with an infinite lease: nothing reads a data writer's liveliness, and the 1 s lease they
 // had made every participant assert its liveliness to every other participant every kLivelinessAnnouncement
-// ((2R)² messages for R robots' pairs of processes: with 30 robots in traffic_bench, a third of the publishing CPU
-// and most deadline misses). A reader with the infinite lease matches any writer, e.g. softloop-replay's.
+// (N² messages per period for N participants: in traffic_bench with 30 robots, a third of the publishing CPU and
+// most deadline misses). A reader with the infinite lease matches any writer, e.g. softloop-replay's.
 // Deadline: none by default; in real time the transport sets it per topic (Transport::set_deadline).
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
