@@ -125,7 +125,7 @@ def generate(run, scenario, root, domain, security=None):
         for k, phase in enumerate(phases):
             before = [] if k == 0 else [f"{phases[k - 1]}-{p}" for ph, p, _ in procs
                                         if ph == phases[k - 1] and p != "recorder"]
-            recorder = [argv for ph, p, argv in procs if ph == phase and p == "recorder"]
+            recorded = any(ph == phase and p == "recorder" for ph, p, _ in procs)
             for ph, process, argv in procs:
                 if ph != phase:
                     continue
@@ -137,7 +137,7 @@ def generate(run, scenario, root, domain, security=None):
                               "      interval: 1s", "      timeout: 1s", "      retries: 60"]
                 lines.append("    depends_on:")
                 lines += ["      results:", "        condition: service_completed_successfully"]
-                if recorder and process != "recorder":
+                if recorded and process != "recorder":
                     lines += [f"      {prefix}{phase}-recorder:", "        condition: service_healthy"]
                 for s in before:
                     lines += [f"      {prefix}{s}:", "        condition: service_completed_successfully"]

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <string>
 
+#include "dds/robot_filter.hpp"
+
 namespace softloop::introspect {
 
 std::string ReaderChoice::text() const {
@@ -30,8 +32,9 @@ ReaderChoice weakest(const std::vector<WriterQos>& endpoints, const std::string&
       if (std::find(c.partitions.begin(), c.partitions.end(), p) == c.partitions.end()) c.partitions.push_back(p);
     }
   }
-  if (!c.partitions.empty() && std::find(c.partitions.begin(), c.partitions.end(), "*") == c.partitions.end()) {
-    c.partitions.push_back("*");
+  if (!c.partitions.empty() &&
+      std::find(c.partitions.begin(), c.partitions.end(), dds::kEveryRobot) == c.partitions.end()) {
+    c.partitions.push_back(dds::kEveryRobot);
   }
   return c;
 }

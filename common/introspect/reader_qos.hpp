@@ -5,7 +5,7 @@
 //     reader never matches a best-effort writer);
 //   durability: TRANSIENT_LOCAL when every writer is at least transient local (late joiners get the history),
 //     otherwise VOLATILE (a transient-local reader never matches a volatile writer);
-//   partitions: every partition a writer publishes in, and then "*" too, so that the writers that come later in
+//   partitions: every partition a writer publishes in, and then "*" too (dds::kEveryRobot), so that the writers that come later in
 //     other partitions match as well (softloop puts each robot in its own, dds/robot_filter.hpp);
 //   history: KEEP_ALL (history is not announced in discovery; keep-all never drops a sample the reader has not
 //     taken; the recorder and the statistics take every sample).
