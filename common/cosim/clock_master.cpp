@@ -260,6 +260,7 @@ Clock ClockMaster::publish_clock(std::uint64_t k, SimTime t) {
 // after 2 s.
 RunResult ClockMaster::finish() {
   counters_.loop_seconds = seconds_since(loop_start_);
+  transport_->end_deadlines();
   publish_status(ParticipantState::finished, "");
   const auto all_done = [&] {
     return std::ranges::all_of(roster_, [&](const RosterEntry& q) {
@@ -367,7 +368,12 @@ std::optional<RunResult> ClockMaster::integrate(Plant& plant, SimTime t, SimTime
 void ClockMaster::pace(SimTime t_next) {
   if (pacer_) {
     const std::int64_t late = pacer_->wait_until(t_next, stop_requested_);
-    if (static_cast<double>(late) > static_cast<double>(options_.step_ns) / pacer_->factor()) ++counters_.deadline_misses;
+    if (static_cast<double>(late) > static_cast<double>(options_.step_ns) / pacer_->factor()) {
+      ++counters_.deadline_misses;
+      if (const auto suppressed = late_step_log_.should_log(steady_clock::now()))
+        spdlog::warn("late step: t = {:.3f} s began {:.1f} ms of wall time late (deadline misses {}, {} not logged)",
+                     to_seconds(t_next), 1e-6 * static_cast<double>(late), counters_.deadline_misses, *suppressed);
+    }
   }
   if (steady_clock::now() - last_beat_ > std::chrono::seconds(1)) {
     publish_status(run_state_, "");

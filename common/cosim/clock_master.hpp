@@ -124,6 +124,7 @@ class ClockMaster {
   RobotState state_;
   SimTime last_time_ = 0;
   RateLimitedLog bad_command_log_;
+  RateLimitedLog late_step_log_;
   LoopLatency latency_;
   std::vector<std::string> warned_sources_;
   // the run in progress

@@ -480,6 +480,7 @@ RunResult LockstepParticipant::run(const StepFunction& on_step, const std::funct
     if (auto r = check_clock(clock)) return *r;
     if (clock.end_of_run) {
       last_time_ = clock.sim_time_ns;
+      transport_->end_deadlines();
       publish_status(ParticipantState::finished, "");
       transport_->flush(std::chrono::milliseconds(1000));
       return {RunOutcome::finished, "", steps_};

@@ -56,6 +56,8 @@ class Transport {
   virtual void set_deadline(Topic topic, std::chrono::nanoseconds period) { (void)topic; (void)period; }
   // [-] deadlines missed so far, offered (writers) plus requested (readers); 0 without deadlines.
   virtual std::uint64_t deadline_misses() const { return 0; }
+  // The run is over and its periodic streams stop: deadlines missed from now on are neither counted nor logged.
+  virtual void end_deadlines() {}
 };
 
 }  // namespace softloop::cosim

@@ -14,6 +14,7 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -24,6 +25,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <spdlog/spdlog.h>
 
+#include "cosim/rate_limited_log.hpp"
 #include "dds/checked_type.hpp"
 #include "dds/convert.hpp"
 #include "dds/qos.hpp"
@@ -97,12 +99,54 @@ class WriterBook {
   cosim::Transport::LostHandler handler_;
 };
 
+// Real time: a missed DDS deadline is logged when it happens (the first 3, then at most one a second per
+// participant), so that it can be laid beside the late steps and the machine's stalls (wakeup_bench). Called on
+// Fast DDS's threads.
+class DeadlineLog {
+ public:
+  void missed(const char* side, cosim::Topic topic, std::int32_t total) {
+    std::lock_guard lock(mutex_);
+    if (over_) return;
+    if (const auto suppressed = log_.should_log(std::chrono::steady_clock::now())) {
+      spdlog::warn("DDS deadline missed: {} {} ({} so far on it; {} not logged)", cosim::topic_name(topic), side, total,
+                   *suppressed);
+    }
+  }
+  // The run is over: nothing more is logged.
+  void end() {
+    std::lock_guard lock(mutex_);
+    over_ = true;
+  }
+
+ private:
+  std::mutex mutex_;
+  cosim::RateLimitedLog log_;
+  bool over_ = false;
+};
+
+class WriterListener : public fdds::DataWriterListener {
+ public:
+  WriterListener(cosim::Topic topic, DeadlineLog& log) : topic_(topic), log_(log) {}
+  void on_offered_deadline_missed(fdds::DataWriter*, const fdds::OfferedDeadlineMissedStatus& status) override {
+    log_.missed("writer", topic_, status.total_count);
+  }
+
+ private:
+  cosim::Topic topic_;
+  DeadlineLog& log_;
+};
+
 // Takes every sample, converts it and hands it on; never throws into Fast DDS. On the Status topic it also
 // reports writers that lost their liveliness or were unmatched (WriterBook).
 class Listener : public fdds::DataReaderListener {
  public:
-  Listener(cosim::Topic topic, cosim::Transport::Handler handler, std::atomic<std::uint64_t>& bad, WriterBook& book)
-      : topic_(topic), handler_(std::move(handler)), bad_(bad), book_(book) {}
+  Listener(cosim::Topic topic, cosim::Transport::Handler handler, std::atomic<std::uint64_t>& bad, WriterBook& book,
+           DeadlineLog& deadlines)
+      : topic_(topic), handler_(std::move(handler)), bad_(bad), book_(book), deadlines_(deadlines) {}
+
+  void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& status) override {
+    deadlines_.missed("reader", topic_, status.total_count);
+  }
 
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
     spdlog::debug("{} writers: {} alive ({:+}), {} not alive ({:+})", cosim::topic_name(topic_), status.alive_count,
@@ -155,6 +199,7 @@ class Listener : public fdds::DataReaderListener {
   cosim::Transport::Handler handler_;
   std::atomic<std::uint64_t>& bad_;
   WriterBook& book_;
+  DeadlineLog& deadlines_;
 };
 
 std::mutex profiles_mutex;
@@ -222,7 +267,9 @@ class DdsTransport final : public cosim::Transport {
     if (publisher_->get_datawriter_qos_from_profile(writer_profile(topic), q) != ReturnCode_t::RETCODE_OK) {
       q = default_writer_qos(topic);
     }
-    writers_[i] = publisher_->create_datawriter(topic_for(topic), q, nullptr);
+    writer_listeners_[i] = std::make_unique<WriterListener>(topic, deadlines_);
+    writers_[i] = publisher_->create_datawriter(topic_for(topic), q, writer_listeners_[i].get(),
+                                                fdds::StatusMask::offered_deadline_missed());
     if (!writers_[i]) throw std::runtime_error("cannot create a DataWriter for " + name_of(topic) + refusal_);
     if (topic == cosim::Topic::status && q.liveliness().kind == fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS) {
       start_asserting(writers_[i], q.liveliness().announcement_period);
@@ -236,7 +283,7 @@ class DdsTransport final : public cosim::Transport {
     if (subscriber_->get_datareader_qos_from_profile(reader_profile(topic), q) != ReturnCode_t::RETCODE_OK) {
       q = default_reader_qos(topic);
     }
-    listeners_[i] = std::make_unique<Listener>(topic, std::move(handler), bad_, book_);
+    listeners_[i] = std::make_unique<Listener>(topic, std::move(handler), bad_, book_, deadlines_);
     readers_[i] = subscriber_->create_datareader(reader_topic(topic), q, listeners_[i].get());
     if (!readers_[i]) throw std::runtime_error("cannot create a DataReader for " + name_of(topic) + refusal_);
   }
@@ -286,7 +333,15 @@ class DdsTransport final : public cosim::Transport {
     }
   }
 
+  void end_deadlines() override {
+    if (deadlines_over_) return;
+    frozen_misses_ = deadline_misses();
+    deadlines_over_ = true;
+    deadlines_.end();
+  }
+
   std::uint64_t deadline_misses() const override {
+    if (deadlines_over_) return frozen_misses_;
     std::uint64_t n = 0;
     for (auto* w : writers_) {
       fdds::OfferedDeadlineMissedStatus st;
@@ -306,6 +361,9 @@ class DdsTransport final : public cosim::Transport {
     // Listeners off first: no callback may run once close() returns.
     for (auto* r : readers_) {
       if (r) r->set_listener(nullptr);
+    }
+    for (auto* w : writers_) {
+      if (w) w->set_listener(nullptr);
     }
     participant_->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
@@ -386,8 +444,12 @@ class DdsTransport final : public cosim::Transport {
   std::array<fdds::DataWriter*, cosim::kTopicCount> writers_{};
   std::array<fdds::DataReader*, cosim::kTopicCount> readers_{};
   std::array<std::unique_ptr<Listener>, cosim::kTopicCount> listeners_;
+  std::array<std::unique_ptr<WriterListener>, cosim::kTopicCount> writer_listeners_;
   std::atomic<std::uint64_t> bad_{0};
   WriterBook book_;
+  DeadlineLog deadlines_;
+  std::atomic<bool> deadlines_over_{false};     // end_deadlines() was called
+  std::atomic<std::uint64_t> frozen_misses_{0};  // deadline_misses() when it was
 };
 
 }  // namespace

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Usage: tests/bench/robots/robots_bench.sh [--bin BIN_DIR] [--duration D] (--robots N | --sweep N1,N2,...)
+# Usage: tests/bench/robots/robots_bench.sh [--bin BIN_DIR] [--duration D] [--keep DIR] (--robots N | --sweep N1,N2,...)
 # The load test of many robots: N robots on one reserved DDS domain, each a physics (octopus-1section, h = 10 ms),
 # a sensing (100 Hz) and a controller (softloop-controller, 100 Hz, the paper's law without a model: it reads every
 # pose and publishes a zero-tension TendonCommand at every control step, the whole DDS path of the closed loop
@@ -9,26 +9,28 @@
 # commands the physics received. A robot holds when every one of its counters is 0 and its physics received a
 # command at (nearly) every step; N holds when every robot does.
 # --sweep runs the values in order and stops after the first N that does not hold.
+# --keep DIR: every process's log and report is kept in DIR/nN/ (a late physics step is logged with its time).
 # Prints a table row per N, and as its last line JSON: {"duration_s":..., "runs":[...], "largest_n_held": N}.
 # Every process is stopped by the end of its run; the script checks that none is left and nothing new is in
 # /dev/shm (exit 1 if so).
 set -u
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)
-bin=$root/build/bin duration=60 sweep=""
+bin=$root/build/bin duration=60 sweep="" keep=""
 while [ $# -gt 0 ]; do
   case $1 in
     --bin) bin=$2; shift 2 ;;
     --duration) duration=$2; shift 2 ;;
     --robots) sweep=$2; shift 2 ;;
     --sweep) sweep=$2; shift 2 ;;
-    *) echo "robots_bench: unknown argument $1 (--bin DIR, --duration S, --robots N, --sweep N1,N2,...)" >&2; exit 2 ;;
+    --keep) keep=$2; shift 2 ;;
+    *) echo "robots_bench: unknown argument $1 (--bin DIR, --duration S, --keep DIR, --robots N, --sweep N1,N2,...)" >&2; exit 2 ;;
   esac
 done
 [ -n "$sweep" ] || { echo "robots_bench: give --robots N or --sweep N1,N2,..." >&2; exit 2; }
 model=$root/deploy/configs/octopus-1section.pbtxt
 dir=$(mktemp -d /tmp/softloop-robots-bench-XXXXXX)
 pids=()
-trap 'for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; sleep 1; for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done; rm -rf "$dir"' EXIT
+trap 'for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; sleep 1; for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done; [ -z "$keep" ] || { mkdir -p "$keep" && cp -r "$dir"/n* "$keep"/; }; rm -rf "$dir"' EXIT
 . "$root/tests/multiprocess/cleanup.sh"
 shm_snapshot "$dir/shm-before"
 domain=$("$bin/softloop-run" --reserve-domain-for $$) || { echo "robots_bench: no free domain" >&2; exit 1; }
