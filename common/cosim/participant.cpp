@@ -256,6 +256,12 @@ StepInputs LockstepParticipant::take_inputs(const Clock& clock, SimTime due_time
     take(DataTopic::setpoint, in.setpoints);
     take(DataTopic::model_update, in.model_updates);
   }
+  const auto cadence = [&](DataTopic x, SimTime stamp) { cadence_[static_cast<std::size_t>(x)].taken(stamp); };
+  for (const auto& s : in.robot_states) cadence(DataTopic::robot_state, s.sim_time_ns);
+  for (const auto& p : in.poses) cadence(DataTopic::pose_measurement, p.delivery_time_ns);
+  for (const auto& c : in.commands) cadence(DataTopic::tendon_command, c.sim_time_ns);
+  for (const auto& s : in.setpoints) cadence(DataTopic::setpoint, s.sim_time_ns);
+  for (const auto& u : in.model_updates) cadence(DataTopic::model_update, u.sim_time_ns);
   std::ranges::sort(in.robot_states, {}, [](const RobotState& s) { return std::tie(s.sim_time_ns, s.seq); });
   std::ranges::sort(in.poses, {}, [](const PoseMeasurement& p) { return std::tie(p.delivery_time_ns, p.seq); });
   std::ranges::sort(in.commands, {},
@@ -329,33 +335,47 @@ std::optional<RunResult> LockstepParticipant::check_clock(const Clock& clock) {
   return std::nullopt;
 }
 
-// Real time: the upstream's samples of this instant (stamped t_k), for at most half a step of wall time (h / 2F),
-// so that a participant answers the measurement of this instant rather than the one before; a late upstream, or
-// one not due at t_k, delays it at most that long, and it then acts on what has arrived
-// (HealthCounters::inputs_late). No StepAcks in real time: they would add a delivery per participant and step.
+// Real time: the upstream's samples of this instant (stamped t_k) that are due (cosim/input_cadence.hpp), for at
+// most half a step of wall time (h / 2F), so that a participant answers the measurement of this instant rather
+// than the one before; a late upstream delays it at most that long, and it then acts on what has arrived
+// (HealthCounters::inputs_late; that input is not awaited again until a newer sample of it comes). No StepAcks in
+// real time: they would add a delivery per participant and step.
 std::optional<RunResult> LockstepParticipant::await_inputs_briefly(const Clock& clock,
                                                                    const std::function<bool()>& stop_requested) {
   const double f = clock.real_time_factor;
   if (!(std::isfinite(f) && f >= kMinRealTimeFactor) || clock.step_ns <= 0) return std::nullopt;
-  const TopicMask awaited = upstream_inputs(clock);
+  TopicMask awaited = 0;
+  const TopicMask upstream = upstream_inputs(clock);
+  for (const DataTopic x : options_.inputs) {
+    if ((upstream & mask_of(x)) != 0 && cadence_[static_cast<std::size_t>(x)].due(clock.sim_time_ns)) {
+      awaited |= mask_of(x);
+    }
+  }
   if (awaited == 0) return std::nullopt;
   const auto bound = std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(clock.step_ns) / (2 * f)));
   std::optional<std::string> failure;
+  TopicMask missing = 0;  // awaited inputs without their sample of t_k
   const auto arrived = [&] {
     failure = peer_failure();
     if (failure) return true;
+    missing = 0;
     for (const DataTopic x : options_.inputs) {
       if ((awaited & mask_of(x)) == 0) continue;
       const auto& queue = inbox_.data[static_cast<std::size_t>(x)];
       if (std::ranges::none_of(queue, [&](const Received& r) { return stamp_of(r.message) == clock.sim_time_ns; })) {
-        return false;
+        missing |= mask_of(x);
       }
     }
-    return true;
+    return missing == 0;
   };
   switch (wait_on(inbox_, arrived, steady_clock::now() + bound, options_.heartbeat, nullptr, stop_requested)) {
     case WaitEnd::stop: return stopped(clock.step);
-    case WaitEnd::timeout: ++health_.inputs_late; break;
+    case WaitEnd::timeout:
+      ++health_.inputs_late;
+      for (const DataTopic x : options_.inputs) {
+        if ((missing & mask_of(x)) != 0) cadence_[static_cast<std::size_t>(x)].missed();
+      }
+      break;
     case WaitEnd::ready: break;
   }
   if (failure) return end_because(*failure);

@@ -22,8 +22,8 @@
 // upstream and until every input of step k is in (see cosim/lockstep.hpp),
 // calls on_step with every input stamped <= t_k that it has not seen yet, publishes what on_step published,
 // then StepAck(k) with the cumulative counts (the caller never counts). In real-time mode (Clock.lockstep
-// false) it acts on the newest Clock, without acks: it waits for its upstream's samples stamped t_k, for at most
-// half a step of wall time, then acts on whatever has arrived.
+// false) it acts on the newest Clock, without acks: it waits for its upstream's samples stamped t_k that are due
+// (cosim/input_cadence.hpp), for at most half a step of wall time, then acts on whatever has arrived.
 //
 // run() returns, never throws:
 //   finished - the physics ended the run (Clock.end_of_run); Status finished was published;
@@ -47,6 +47,7 @@
 #include <vector>
 
 #include "cosim/identity.hpp"
+#include "cosim/input_cadence.hpp"
 #include "cosim/inbox.hpp"
 #include "cosim/messages.hpp"
 #include "cosim/time.hpp"
@@ -187,6 +188,7 @@ class LockstepParticipant {
   SimTime last_time_ = 0;
   std::optional<Clock> roster_clock_;  // the newest Clock acted on (roster for failure detection)
   TopicCounts required_{};             // lockstep: [-] how many samples of each topic this step counts (rule 2)
+  std::array<InputCadence, kDataTopicCount> cadence_{};  // real time: which inputs are due at a step
   // the run in progress
   ParticipantState state_ = ParticipantState::joining;
   std::optional<RateGrid> grid_;  // own rate, if any

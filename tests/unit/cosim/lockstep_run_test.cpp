@@ -343,6 +343,78 @@ TEST(LockstepRun, InRealTimeTheControllerAnswersThePoseOfItsOwnInstant) {
   EXPECT_GE(own, n * 9 / 10) << own << " of " << n << " steps on the pose of their own instant";
 }
 
+// Real time at 1x, 10 ms steps, 0.4 s: a planner (stage 0) publishes a setpoint at every step of its own rate until
+// `stop_s`, a controller (stage 1) reads them. Returns the controller's inputs_late and the steps at which it had
+// the setpoint of its own instant.
+struct SetpointRun {
+  std::uint64_t inputs_late = 0;
+  std::size_t steps = 0, own = 0;
+};
+SetpointRun run_setpoints(double planner_hz, double stop_s) {
+  InMemoryBus bus;
+  MasterOptions mo;
+  mo.participants = {"planner", "controller"};
+  mo.duration_ns = 400'000'000;
+  mo.real_time_factor = 1.0;
+  testing::LagPlant plant;
+  SetpointRun out;
+  std::thread planner([&] {
+    ParticipantOptions o;
+    o.name = "planner";
+    o.stage = 0;
+    o.inputs = {DataTopic::robot_state};
+    o.outputs = {DataTopic::setpoint};
+    o.rate_hz = planner_hz;
+    LockstepParticipant p(bus.connect("planner"), o);
+    const RunResult r = p.run(
+        [&](const StepInputs& in, StepOutputs& outputs) {
+          if (to_seconds(in.due_time) < stop_s) outputs.publish(Setpoint{});
+        },
+        nullptr);
+    EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
+  });
+  std::thread controller([&] {
+    ParticipantOptions o;
+    o.name = "controller";
+    o.stage = 1;
+    o.inputs = {DataTopic::setpoint};
+    o.outputs = {DataTopic::tendon_command};
+    LockstepParticipant p(bus.connect("controller"), o);
+    const RunResult r = p.run(
+        [&](const StepInputs& in, StepOutputs&) {
+          ++out.steps;
+          out.own += !in.setpoints.empty() && in.setpoints.back().sim_time_ns == in.t;
+        },
+        nullptr);
+    EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
+    out.inputs_late = p.health().inputs_late;
+  });
+  {
+    ClockMaster master(bus.connect("physics"), mo);
+    const RunResult r = master.run(plant, nullptr);
+    EXPECT_EQ(r.outcome, RunOutcome::finished) << r.message;
+  }
+  planner.join();
+  controller.join();
+  return out;
+}
+
+TEST(LockstepRun, InRealTimeAnUpstreamThatStoppedIsAwaitedOnce) {
+  // the planner's setpoints end at 0.1 s; the controller waited half a step at each of the 30 steps after that
+  // (inputs_late 30) before it waited only for inputs that are due (cosim/input_cadence.hpp)
+  const SetpointRun r = run_setpoints(100.0, 0.1);
+  EXPECT_GE(r.steps, 35u);
+  EXPECT_LE(r.inputs_late, 3u);
+  EXPECT_GE(r.own, 7u) << "steps on the setpoint of their own instant, of the 10 with one";
+}
+
+TEST(LockstepRun, InRealTimeASlowerUpstreamIsAwaitedOnlyAtItsInstants) {
+  // setpoints at 25 Hz, steps at 100 Hz: the 3 steps of 4 between two setpoints do not wait for one
+  const SetpointRun r = run_setpoints(25.0, 1.0);
+  EXPECT_LE(r.inputs_late, 4u);
+  EXPECT_GE(r.own, 8u) << "steps on the setpoint of their own instant, of the 10 with one";
+}
+
 TEST(LockstepRunRates, RateDividerActsAtTheFirstStepAtOrAfterEachInstant) {
   // a 30 Hz participant (33.3 ms) under 10 ms macro steps, and a 300 Hz one (faster than the steps)
   InMemoryBus bus;
