@@ -130,6 +130,9 @@ def generate(run, scenario, root, domain, security=None):
                 if ph != phase:
                     continue
                 lines += [f"  {prefix}{phase}-{process}:", f"    <<: *{anchor}", f"    command: *{phase}-{process}"]
+                if "--rt-priority" in argv:
+                    # Time.real_time_priority: SCHED_FIFO inside the container needs the capability
+                    lines += ["    cap_add: [SYS_NICE]"]
                 if process == "recorder":
                     # healthy once on the domain (its --ready-file exists): the phase's others start after it
                     ready = argv[argv.index("--ready-file") + 1]

@@ -36,6 +36,11 @@ void add_service_options(CLI::App& cli, ServiceOptions& o) {
   cli.add_option("--timeout", o.timeout_s, "[s] wall time without progress before a lockstep run fails")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cli.add_option("--rt-priority", o.domain.fifo_priority,
+                 "run under SCHED_FIFO at this priority (1-99), with every DDS thread; 0: the default policy "
+                 "(real time with the least jitter; needs root or CAP_SYS_NICE)")
+      ->check(CLI::Range(0, 99))
+      ->capture_default_str();
 }
 
 }  // namespace softloop::dds

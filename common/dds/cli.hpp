@@ -1,6 +1,6 @@
 #pragma once
 // The command-line options every softloop DDS service shares: --domain, --dds-profiles, --robot-id, --security,
-// --discovery-wait, --timeout.
+// --discovery-wait, --timeout, --rt-priority.
 
 #include <string>
 
@@ -16,8 +16,8 @@ struct ServiceOptions {
   double timeout_s = 10.0;  // [s] wall time without progress before a lockstep run fails
 };
 
-// Adds --domain N (0..232), --dds-profiles FILE, --robot-id ID, --security DIR, --discovery-wait S and --timeout S
-// to `cli`.
+// Adds --domain N (0..232), --dds-profiles FILE, --robot-id ID, --security DIR, --discovery-wait S, --timeout S and
+// --rt-priority P (0..99) to `cli`.
 void add_service_options(CLI::App& cli, ServiceOptions& options);
 
 }  // namespace softloop::dds

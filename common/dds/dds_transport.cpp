@@ -3,11 +3,15 @@
 #include <array>
 #include <atomic>
 #include <condition_variable>
+#include <cstring>
 #include <cstdlib>
 #include <map>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+
+#include <pthread.h>
+#include <sched.h>
 
 #include <dds/softloopPubSubTypes.h>
 #include <dds/softloopTypeObject.h>
@@ -202,6 +206,19 @@ class Listener : public fdds::DataReaderListener {
   DeadlineLog& deadlines_;
 };
 
+// The calling thread under SCHED_FIFO at `priority`; the threads it starts later inherit it.
+void use_fifo(int priority) {
+  if (priority < 1 || priority > 99) {
+    throw std::runtime_error("--rt-priority = " + std::to_string(priority) + ": must be in 1..99 (0: the default policy)");
+  }
+  sched_param p{};
+  p.sched_priority = priority;
+  if (const int e = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p); e != 0) {
+    throw std::runtime_error("--rt-priority = " + std::to_string(priority) + ": cannot run under SCHED_FIFO: " +
+                             std::strerror(e) + " (needs root or CAP_SYS_NICE)");
+  }
+}
+
 std::mutex profiles_mutex;
 bool env_profiles_loaded = false;
 std::vector<std::string> loaded_files;
@@ -216,6 +233,7 @@ class DdsTransport final : public cosim::Transport {
     if (robot_filter_.find('\'') != std::string::npos) {
       throw std::runtime_error("robot id \"" + robot_filter_ + "\": must not contain a quote");
     }
+    if (options.fifo_priority != 0) use_fifo(options.fifo_priority);
     load_profiles(options.profiles_file);
     // TypeObjects of every softloop type, once per process: announced with the endpoints (generic tools can
     // decode them), and without them Fast DDS 2.9 crashes (SIGSEGV in TypeObjectFactory) on type discovery.

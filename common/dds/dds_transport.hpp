@@ -33,10 +33,14 @@ struct DomainOptions {
   // loopback and the TRANSIENT_LOCAL history: tens of ms here, measured by ctest -R Duplicate). softloop-run,
   // which reserves a domain no participant is on, passes 0 to the processes it starts there.
   std::chrono::milliseconds discovery_wait{500};
+  // Real time: SCHED_FIFO priority (1..99) of the thread that makes the transport, set before the DDS participant
+  // exists so that every Fast DDS thread inherits it (the stepping thread and the delivery path then preempt
+  // everything at the default policy); 0: the policy is left as it is. Needs root or CAP_SYS_NICE.
+  int fifo_priority = 0;
 };
 
 // Throws std::runtime_error naming the domain, file or topic when Fast DDS refuses (bad domain id, unreadable
-// or invalid XML file, entity creation failure).
+// or invalid XML file, entity creation failure), or the priority when the kernel refuses SCHED_FIFO.
 std::unique_ptr<cosim::Transport> make_transport(const DomainOptions& options);
 
 // Loads the XML profiles once per process: FASTRTPS_DEFAULT_PROFILES_FILE (if set) and `file` (if not empty).

@@ -61,6 +61,13 @@ void common(std::vector<std::string>& a, const Scenario& s, const Launch& l, con
   security(a, ctx, identity);
 }
 
+// --rt-priority P for a process of the loop when the scenario asks for it (Time.real_time_priority).
+void rt_priority(std::vector<std::string>& a, const Time& t) {
+  if (t.mode() == REAL_TIME && t.real_time_priority() != 0) {
+    a.insert(a.end(), {"--rt-priority", std::to_string(t.real_time_priority())});
+  }
+}
+
 void finish(std::vector<std::string>& a, const Launch& l) { a.insert(a.end(), l.extra_args().begin(), l.extra_args().end()); }
 
 }  // namespace
@@ -93,6 +100,7 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
                        "--participants", participants, "--out", PhaseFiles::robot_state_csv(ctx.phase_dir),
                        "--report", PhaseFiles::report(ctx.phase_dir, "physics")});
     if (t.mode() == REAL_TIME) a.insert(a.end(), {"--real-time", num(t.real_time_factor())});
+    rt_priority(a, t);
     if (o.has_on_command_loss()) a.insert(a.end(), {"--on-command-loss", to_string(o.on_command_loss())});
     if (o.has_relax_after_s()) a.insert(a.end(), {"--relax-after", num(o.relax_after_s())});
     finish(a, o.launch());
@@ -106,6 +114,7 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
                        "--noise-sigma", num(o.noise_sigma_m()), "--drop", num(o.drop_probability()), "--seed",
                        std::to_string(process_seed(s.seed(), "sensing")), "--report",
                        PhaseFiles::report(ctx.phase_dir, "sensing")});
+    rt_priority(a, t);
     finish(a, o.launch());
     spec("sensing", a);
   }
@@ -133,6 +142,7 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
                        std::to_string(process_seed(s.seed(), "planner")), "--tracking-csv",
                        PhaseFiles::tracking_csv(ctx.phase_dir), "--report", PhaseFiles::report(ctx.phase_dir, "planner"),
                        "--progress", PhaseFiles::progress(ctx.phase_dir)});
+    rt_priority(a, t);
     finish(a, o.launch());
     spec("planner", a);
 
@@ -160,6 +170,7 @@ std::vector<ProcessSpec> phase_commands(const Scenario& s, const Phase& phase, c
     }
     b.insert(b.end(), {"--commands-csv", PhaseFiles::commands_csv(ctx.phase_dir), "--report",
                        PhaseFiles::report(ctx.phase_dir, "controller")});
+    rt_priority(b, t);
     finish(b, c.launch());
     spec("controller", b);
   }

@@ -209,6 +209,14 @@ void validate(const Scenario& s, const Check& c) {
     }
   }
   c.positive("time.real_time_factor", t.real_time_factor());
+  if (t.real_time_priority() > 99) {
+    c.fail("time.real_time_priority", std::to_string(t.real_time_priority()), "must be in 1..99 (0: the default policy)");
+  }
+  if (t.real_time_priority() != 0 && t.mode() != REAL_TIME) {
+    c.fail("time.real_time_priority", std::to_string(t.real_time_priority()),
+           "only in REAL_TIME mode (a lockstep run takes every core it can: at real-time priority it would starve the "
+           "machine)");
+  }
   c.positive("time.step_timeout_s", t.step_timeout_s());
   c.positive("time.finish_timeout_s", t.finish_timeout_s());
 

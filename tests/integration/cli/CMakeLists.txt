@@ -28,3 +28,9 @@ if(TARGET softloop-controller AND TARGET softloop-physics)
     set_tests_properties(bad_input.${case} PROPERTIES LABELS integration TIMEOUT 60)
   endforeach()
 endif()
+# --rt-priority: every thread of a real-time service under SCHED_FIFO (skipped where it is not permitted).
+if(TARGET softloop-physics)
+  add_test(NAME cli.rt_priority
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rt_priority.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.rt_priority PROPERTIES LABELS integration TIMEOUT 30 SKIP_RETURN_CODE 77)
+endif()

@@ -151,5 +151,29 @@ TEST(Commands, RecordFalseStartsNoRecorder) {
   for (const auto& p : train) EXPECT_NE(p.name, "recorder");
 }
 
+TEST(Commands, TheLoopRunsAtTheScenariosRealTimePriority) {
+  // time.real_time_priority: physics, sensing, planner and controller get --rt-priority; the trainer (its training
+  // would hold both cores) and the recorder keep the default policy
+  test::TempDir dir("commands-priority");
+  dir.file("arm.pbtxt", "");
+  const auto s = parse_scenario(R"(name: "t" robot_model: "arm.pbtxt" seed: 9 results_dir: "out"
+                                   time { mode: REAL_TIME real_time_priority: 10 }
+                                   phases { name: "training" kind: TRAIN } phases { name: "track" kind: TRACK })",
+                                "s", dir.path.string());
+  for (const int k : {0, 1}) {
+    for (const auto& p : phase_commands(s, s.phases(k), {"/bin", "/r/p", 17, "/m", "/m/data.pb", ""})) {
+      const bool loop = p.name == "physics" || p.name == "sensing" || p.name == "planner" || p.name == "controller";
+      EXPECT_EQ(arg_after(p.argv, "--rt-priority"), loop ? "10" : "<absent>") << p.name;
+    }
+  }
+  const auto open = parse_scenario(R"(name: "t" robot_model: "arm.pbtxt" seed: 9 results_dir: "out"
+                                      time { mode: REAL_TIME }
+                                      phases { name: "training" kind: TRAIN } phases { name: "track" kind: TRACK })",
+                                   "s", dir.path.string());
+  for (const auto& p : phase_commands(open, open.phases(1), {"/bin", "/r/p", 17, "/m", "/m/data.pb", ""})) {
+    EXPECT_EQ(arg_after(p.argv, "--rt-priority"), "<absent>") << p.name;
+  }
+}
+
 }  // namespace
 }  // namespace softloop::orchestrate

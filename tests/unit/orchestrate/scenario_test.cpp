@@ -179,6 +179,18 @@ TEST_F(ScenarioTest, ALatencyMustBeAWholeNumberOfMacroSteps) {
             std::string::npos);
 }
 
+// time.real_time_priority: SCHED_FIFO 1..99 for the loop's processes, in real time only
+TEST_F(ScenarioTest, ARealTimePriorityIsOneTo99InRealTimeOnly) {
+  const std::string head = R"(robot_model: "arm.pbtxt" results_dir: "o" )";
+  const std::string phases = R"(phases { name: "t" kind: TRAIN } phases { name: "p" kind: TRACK })";
+  EXPECT_EQ(error_of(head + "time { mode: REAL_TIME real_time_priority: 100 } " + phases),
+            "s.pbtxt: time.real_time_priority = 100: must be in 1..99 (0: the default policy)");
+  EXPECT_NE(error_of(head + "time { real_time_priority: 10 } " + phases).find(
+                "time.real_time_priority = 10: only in REAL_TIME mode"),
+            std::string::npos);
+  EXPECT_EQ(parse(head + "time { mode: REAL_TIME real_time_priority: 99 } " + phases).time().real_time_priority(), 99u);
+}
+
 // time.train_step_s: a TRAIN phase's macro step (the babbling's commands go out a step ahead), a whole number of
 // macro steps, in lockstep only, with at most 256 samples of a topic per step; the physics runs the phase with it,
 // a TRACK phase with macro_step_s, and the TRAIN phase lasts until the step after the one of its last instant.
@@ -282,7 +294,7 @@ TEST(ShippedScenarios, AllParse) {
     }
   }
   for (const char* name : {"default.pbtxt", "demo.pbtxt", "short.pbtxt", "noisy-latency.pbtxt", "real-time.pbtxt",
-                           "real-time-1khz.pbtxt", "sweep.pbtxt"}) {
+                           "real-time-1khz.pbtxt", "real-time-1khz-fifo.pbtxt", "sweep.pbtxt"}) {
     EXPECT_TRUE(found.count(name)) << name << " is missing from " << dir;
   }
 }
