@@ -86,6 +86,21 @@ with tempfile.TemporaryDirectory() as tmp:
         mounts = [v for v in services.get(name, {}).get("volumes", []) if str(v).split(":")[1:2] == ["/security"]]
         if mounts != [f"{sec}:/security:ro"]:
             failures.append(f"secured: {name} does not mount {sec} read-only at /security: {mounts}")
+# A scenario with time.real_time_priority: the services started with --rt-priority get the capability SCHED_FIFO
+# needs inside a container, and only they.
+fifo = f"{root}/deploy/scenarios/real-time-1khz-fifo.pbtxt"
+with tempfile.TemporaryDirectory() as tmp:
+    path = os.path.join(tmp, "fifo.yaml")
+    subprocess.run(["/usr/bin/python3", f"{root}/deploy/compose-generate.py", run, fifo, path], check=True)
+    config = subprocess.run([compose, "-f", path, "--profile", "host", "config"],
+                            check=True, capture_output=True, text=True).stdout
+    for name, s in yaml.safe_load(config)["services"].items():
+        prioritized = "--rt-priority" in s.get("command", [])
+        if prioritized != ("SYS_NICE" in s.get("cap_add", [])):
+            failures.append(f"real_time_priority: {name}: --rt-priority {prioritized}, cap_add {s.get('cap_add')}")
+        if name.endswith(("-physics", "-sensing", "-planner", "-controller")) and not prioritized:
+            failures.append(f"real_time_priority: {name} runs without --rt-priority")
 if failures:
     sys.exit("\n".join(failures))
-print(f"compose: {len(expected)} services per profile match softloop-run --print-commands; secured too")
+print(f"compose: {len(expected)} services per profile match softloop-run --print-commands; secured too; "
+      "SYS_NICE exactly for the services with --rt-priority")
