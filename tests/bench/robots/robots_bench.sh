@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Usage: tests/bench/robots/robots_bench.sh [--bin BIN_DIR] [--duration D] [--keep DIR] (--robots N | --sweep N1,N2,...)
+# Usage: tests/bench/robots/robots_bench.sh [--bin BIN_DIR] [--duration D] [--keep DIR] [--rt-priority P]
+#                                          (--robots N | --sweep N1,N2,...)
 # The load test of many robots: N robots on one reserved DDS domain, each a physics (octopus-1section, h = 10 ms),
 # a sensing (100 Hz) and a controller (softloop-controller, 100 Hz, the paper's law without a model: it reads every
 # pose and publishes a zero-tension TendonCommand at every control step, the whole DDS path of the closed loop
@@ -10,12 +11,13 @@
 # command at (nearly) every step; N holds when every robot does.
 # --sweep runs the values in order and stops after the first N that does not hold.
 # --keep DIR: every process's log and report is kept in DIR/nN/ (a late physics step is logged with its time).
+# --rt-priority P: every process runs under SCHED_FIFO at priority P (the services' --rt-priority; root or CAP_SYS_NICE).
 # Prints a table row per N, and as its last line JSON: {"duration_s":..., "runs":[...], "largest_n_held": N}.
 # Every process is stopped by the end of its run; the script checks that none is left and nothing new is in
 # /dev/shm (exit 1 if so).
 set -u
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)
-bin=$root/build/bin duration=60 sweep="" keep=""
+bin=$root/build/bin duration=60 sweep="" keep="" priority=()
 while [ $# -gt 0 ]; do
   case $1 in
     --bin) bin=$2; shift 2 ;;
@@ -23,7 +25,8 @@ while [ $# -gt 0 ]; do
     --robots) sweep=$2; shift 2 ;;
     --sweep) sweep=$2; shift 2 ;;
     --keep) keep=$2; shift 2 ;;
-    *) echo "robots_bench: unknown argument $1 (--bin DIR, --duration S, --keep DIR, --robots N, --sweep N1,N2,...)" >&2; exit 2 ;;
+    --rt-priority) priority=(--rt-priority "$2"); shift 2 ;;
+    *) echo "robots_bench: unknown argument $1 (--bin DIR, --duration S, --keep DIR, --rt-priority P, --robots N, --sweep N1,N2,...)" >&2; exit 2 ;;
   esac
 done
 [ -n "$sweep" ] || { echo "robots_bench: give --robots N or --sweep N1,N2,..." >&2; exit 2; }
@@ -42,10 +45,10 @@ run() {
   # the participants first (they wait for the first Clock), then the physics: nobody misses the start
   for k in $(seq 0 $((n - 1))); do
     r=arm$k
-    "$bin/softloop-sensing" --domain "$domain" --robot-id "$r" --timeout 120 --log-level warn \
+    "$bin/softloop-sensing" --domain "$domain" --robot-id "$r" --timeout 120 --log-level warn "${priority[@]}" \
       --report "$run/$r.sensing.json" >"$run/$r.sensing.log" 2>&1 &
     pids+=($!)
-    "$bin/softloop-controller" --domain "$domain" --robot-id "$r" --timeout 120 --log-level warn \
+    "$bin/softloop-controller" --domain "$domain" --robot-id "$r" --timeout 120 --log-level warn "${priority[@]}" \
       --robot-model "$model" --report "$run/$r.controller.json" >"$run/$r.controller.log" 2>&1 &
     pids+=($!)
   done
@@ -53,7 +56,7 @@ run() {
   for k in $(seq 0 $((n - 1))); do
     r=arm$k
     "$bin/softloop-physics" --model "$model" --domain "$domain" --robot-id "$r" --real-time 1 --duration "$duration" \
-      --timeout 120 --log-level warn --report "$run/$r.physics.json" >"$run/$r.physics.log" 2>&1 &
+      --timeout 120 --log-level warn "${priority[@]}" --report "$run/$r.physics.json" >"$run/$r.physics.log" 2>&1 &
     pids+=($!)
   done
   for p in "${pids[@]}"; do
@@ -100,7 +103,7 @@ print(json.dumps({"robots": n, "duration_s": duration, "steps_expected_per_robot
 EOP
 }
 
-echo "robots_bench: domain $domain, $duration s per run, $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p' | head -n 1)"
+echo "robots_bench: domain $domain, $duration s per run, $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p' | head -n 1)${priority[*]:+, ${priority[*]}}"
 printf '%-4s %-6s %-11s %-11s %-13s %-14s %-9s %s\n' N held late_steps dds_missed commands_recv min_per_robot failed load
 results=()
 for n in ${sweep//,/ }; do
