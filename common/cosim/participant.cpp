@@ -256,12 +256,14 @@ StepInputs LockstepParticipant::take_inputs(const Clock& clock, SimTime due_time
     take(DataTopic::setpoint, in.setpoints);
     take(DataTopic::model_update, in.model_updates);
   }
-  const auto cadence = [&](DataTopic x, SimTime stamp) { cadence_[static_cast<std::size_t>(x)].taken(stamp); };
-  for (const auto& s : in.robot_states) cadence(DataTopic::robot_state, s.sim_time_ns);
-  for (const auto& p : in.poses) cadence(DataTopic::pose_measurement, p.delivery_time_ns);
-  for (const auto& c : in.commands) cadence(DataTopic::tendon_command, c.sim_time_ns);
-  for (const auto& s : in.setpoints) cadence(DataTopic::setpoint, s.sim_time_ns);
-  for (const auto& u : in.model_updates) cadence(DataTopic::model_update, u.sim_time_ns);
+  if (!clock.lockstep) {  // real time: what is due next (await_inputs_briefly)
+    const auto cadence = [&](DataTopic x, SimTime stamp) { cadence_[static_cast<std::size_t>(x)].taken(stamp); };
+    for (const auto& s : in.robot_states) cadence(DataTopic::robot_state, s.sim_time_ns);
+    for (const auto& p : in.poses) cadence(DataTopic::pose_measurement, p.delivery_time_ns);
+    for (const auto& c : in.commands) cadence(DataTopic::tendon_command, c.sim_time_ns);
+    for (const auto& s : in.setpoints) cadence(DataTopic::setpoint, s.sim_time_ns);
+    for (const auto& u : in.model_updates) cadence(DataTopic::model_update, u.sim_time_ns);
+  }
   std::ranges::sort(in.robot_states, {}, [](const RobotState& s) { return std::tie(s.sim_time_ns, s.seq); });
   std::ranges::sort(in.poses, {}, [](const PoseMeasurement& p) { return std::tie(p.delivery_time_ns, p.seq); });
   std::ranges::sort(in.commands, {},

@@ -109,23 +109,21 @@ class WriterBook {
 class DeadlineLog {
  public:
   void missed(const char* side, cosim::Topic topic, std::int32_t total) {
-    std::lock_guard lock(mutex_);
     if (over_) return;
+    std::lock_guard lock(mutex_);
     if (const auto suppressed = log_.should_log(std::chrono::steady_clock::now())) {
       spdlog::warn("DDS deadline missed: {} {} ({} so far on it; {} not logged)", cosim::topic_name(topic), side, total,
                    *suppressed);
     }
   }
-  // The run is over: nothing more is logged.
-  void end() {
-    std::lock_guard lock(mutex_);
-    over_ = true;
-  }
+  // The run is over: nothing more is logged (nor counted: DdsTransport::end_deadlines).
+  void end() { over_ = true; }
+  bool over() const { return over_; }
 
  private:
   std::mutex mutex_;
   cosim::RateLimitedLog log_;
-  bool over_ = false;
+  std::atomic<bool> over_{false};
 };
 
 class WriterListener : public fdds::DataWriterListener {
@@ -352,14 +350,13 @@ class DdsTransport final : public cosim::Transport {
   }
 
   void end_deadlines() override {
-    if (deadlines_over_) return;
+    if (deadlines_.over()) return;
     frozen_misses_ = deadline_misses();
-    deadlines_over_ = true;
     deadlines_.end();
   }
 
   std::uint64_t deadline_misses() const override {
-    if (deadlines_over_) return frozen_misses_;
+    if (deadlines_.over()) return frozen_misses_;
     std::uint64_t n = 0;
     for (auto* w : writers_) {
       fdds::OfferedDeadlineMissedStatus st;
@@ -466,8 +463,7 @@ class DdsTransport final : public cosim::Transport {
   std::atomic<std::uint64_t> bad_{0};
   WriterBook book_;
   DeadlineLog deadlines_;
-  std::atomic<bool> deadlines_over_{false};     // end_deadlines() was called
-  std::atomic<std::uint64_t> frozen_misses_{0};  // deadline_misses() when it was
+  std::atomic<std::uint64_t> frozen_misses_{0};  // deadline_misses() when end_deadlines() was called
 };
 
 }  // namespace

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -12,6 +11,7 @@
 #include <set>
 #include <thread>
 
+#include "app/atomic_file.hpp"
 #include "introspect/observer.hpp"
 #include "introspect/sample_decoder.hpp"
 #include "introspect/type_description.hpp"
@@ -33,21 +33,12 @@ struct Topic {
   std::unique_ptr<introspect::SampleDecoder> decoder;
 };
 
-// `path` exists for this object's lifetime (nothing when empty): written whole under a temporary name, then
-// renamed, so that its existence is the signal.
+// `path` exists for this object's lifetime (nothing when empty): written whole, then renamed into place
+// (app/atomic_file.hpp), so that its existence is the signal.
 class ReadyFile {
  public:
   explicit ReadyFile(std::string path) : path_(std::move(path)) {
-    if (path_.empty()) return;
-    const std::string tmp = path_ + ".tmp";
-    {
-      std::ofstream f(tmp);
-      f << "recording " << getpid() << "\n";
-      if (!f) throw std::runtime_error("cannot write the ready file " + tmp);
-    }
-    std::error_code e;
-    std::filesystem::rename(tmp, path_, e);
-    if (e) throw std::runtime_error("cannot rename " + tmp + " to " + path_ + ": " + e.message());
+    if (!path_.empty()) app::write_file_atomically(path_, "recording " + std::to_string(getpid()) + "\n");
   }
   ~ReadyFile() {
     std::error_code e;
