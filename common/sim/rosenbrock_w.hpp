@@ -1,13 +1,16 @@
 #pragma once
-// A Rosenbrock-W integrator for y' = f(y): ROS34PW2 (Rang & Angermann 2005, BIT 45:761-787), 4 stages, order 3
-// with an embedded order-2 solution, stiffly accurate, L-stable, and of order 3 for ANY matrix W in place of
-// the Jacobian (a W-method). So W can be frozen: the simulator's analytic Newton matrix, evaluated once at the
-// start of every advance (every zero-order-hold interval) and kept while the step size changes within it.
+// A Rosenbrock-W integrator for M y' = f(y), M = I (an ODE) or M = diag(I, 0) (a semi-explicit index-1 DAE):
+// ROS34PW2 (Rang & Angermann 2005, BIT 45:761-787), 4 stages, order 3 with an embedded order-2 solution, stiffly
+// accurate, L-stable, of order 3 for ANY matrix W in place of the ODE's Jacobian (a W-method), and of order 3
+// for index-1 DAEs. So W can be frozen: the simulator's analytic Newton matrix, evaluated at the start of every
+// advance (every zero-order-hold interval) and kept while the step size changes within it, unless a step is
+// rejected: W is then evaluated anew at the last accepted state (for a DAE the error of W's algebraic rows does
+// not vanish as h -> 0, so a W frozen too far from the state can stall the step size).
 //
-// One step of size h from y_n (Hairer & Wanner, Solving ODEs II, IV.7, the W form):
-//   (I - h gamma W) k_i = h f(y_n + sum_{j<i} alpha_ij k_j) + h W sum_{j<i} gamma_ij k_j,   i = 1..4
+// One step of size h from y_n (Hairer & Wanner, Solving ODEs II, IV.7, the W form; VI.4 for M singular):
+//   (M - h gamma W) k_i = h f(y_n + sum_{j<i} alpha_ij k_j) + h W sum_{j<i} gamma_ij k_j,   i = 1..4
 //   y_{n+1} = y_n + sum b_i k_i,   error estimate  e = sum (b_i - bhat_i) k_i
-// Four right-hand sides and one factorization of I - h gamma W per step; no Newton iteration.
+// Four right-hand sides and one factorization of M - h gamma W per step; no Newton iteration.
 // Step control: err = RMS(e_i / (rtol |y_i| + atol_i)) <= 1 accepts; h_new = h min(4, max(0.2, 0.9 err^(-1/3))).
 // Every integrate() ends exactly on its end time (the last step is clipped); the unclipped step size proposed
 // by the controller carries into the next call, across an input change.
@@ -25,8 +28,8 @@ class WProblem {
   virtual ~WProblem() = default;
   virtual bool rhs(const Eigen::VectorXd& y, Eigen::VectorXd& f) = 0;  // f(y)
   virtual bool set_w(const Eigen::VectorXd& y) = 0;                     // freeze W at y
-  virtual bool factor(double c) = 0;                                    // factor I - c W
-  virtual bool solve(Eigen::VectorXd& b) = 0;                           // b <- (I - c W)^-1 b
+  virtual bool factor(double c) = 0;                                    // factor M - c W
+  virtual bool solve(Eigen::VectorXd& b) = 0;                           // b <- (M - c W)^-1 b
   virtual void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) = 0;  // out = W v
 };
 
@@ -42,8 +45,8 @@ class RosenbrockW {
  public:
   explicit RosenbrockW(int size);
 
-  // Integrates from (t, y) to t_end > t with W frozen at the start. Returns "" or why it failed (t, y then
-  // hold the last accepted state).
+  // Integrates from (t, y) to t_end > t with W evaluated at the start and after every rejected step. Returns ""
+  // or why it failed (t, y then hold the last accepted state).
   std::string integrate(WProblem& p, double& t, Eigen::VectorXd& y, double t_end, double rtol,
                         const Eigen::VectorXd& atol, long max_steps);
 

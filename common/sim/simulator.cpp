@@ -35,6 +35,7 @@ struct Simulator::Impl final : WProblem {
   Eigen::LLT<Eigen::MatrixXd> M_llt;
   Eigen::VectorXd q, q_dot, tension, equilibrium, force, q_ddot, f_work;
   Eigen::VectorXd qw, qdw;  // right-hand side work: the trial state (qdw: first-order warm start)
+  Eigen::VectorXd zw;       // the rate of the first-order model's index-1 form (IDA, W-method) at a trial state
   Eigen::VectorXd drag_work;
   Eigen::MatrixXd dF_dv, jac_work;  // (n x n) Jacobian work
   double t = 0.0;
@@ -49,8 +50,11 @@ struct Simulator::Impl final : WProblem {
   sundials::LinearSolver LS;
   sundials::CVodeMem cvode;  // Method::bdf
   sundials::ARKStepMem ark;  // Method::esdirk
+  sundials::Vector yp;       // Method::ida: y' = q_dot
+  sundials::IDAMem ida;      // Method::ida
   Eigen::LLT<Eigen::MatrixXd> H_llt;
-  // Method::rosenbrock_w: the integrator, its state and W: second order W = [[0, I], [W21, W22]], first order W.
+  // Method::rosenbrock_w: the integrator, its state [q; q_dot] (both models) and W = [[0, I], [W21, W22]]:
+  // second order the Jacobian's blocks, first order (the index-1 form, see factor()) W21 = -K, W22 = -(D - dF_drag/dq_dot).
   RosenbrockW rw;
   Eigen::VectorXd rw_y, rw_atol;
   Eigen::MatrixXd W21, W22, S_work;
@@ -64,8 +68,8 @@ struct Simulator::Impl final : WProblem {
         n_state(o.dynamics == Dynamics::second_order ? 2 * n : n), data(model), first_order(model), M_llt(n),
         q(Eigen::VectorXd::Zero(n)), q_dot(Eigen::VectorXd::Zero(n)),
         tension(Eigen::VectorXd::Zero(model.n_tendons())), force(n), q_ddot(n), f_work(n),
-        qw(Eigen::VectorXd::Zero(n)), qdw(Eigen::VectorXd::Zero(n)), drag_work(n), dF_dv(n, n), jac_work(n, n),
-        H_llt(n), rw(n_state), rw_y(n_state), rw_atol(n_state), W21(n, n), W22(n, n),
+        qw(Eigen::VectorXd::Zero(n)), qdw(Eigen::VectorXd::Zero(n)), zw(n), drag_work(n), dF_dv(n, n), jac_work(n, n),
+        H_llt(n), rw(2 * n), rw_y(2 * n), rw_atol(2 * n), W21(n, n), W22(n, n),
         S_work(n, n), S_lu(n) {}
 
   // y' = f(t, y); 0 ok, 1 recoverable (CVODE retries with a smaller step), -1 fatal.
@@ -150,20 +154,88 @@ struct Simulator::Impl final : WProblem {
     return 0;
   }
 
+  // Method::ida, the first-order model as a residual (eq. 3): one pass of the forces, no drag Newton.
+  //   F(q, q_dot) = D q_dot - F_drag(q, q_dot) - tau(q) - F_gravity(q) - F_tip(q) + K q
+  // 0 ok, 1 recoverable (IDA retries with a smaller step).
+  int residual(const double* y_in, const double* yp_in, double* r_out) {
+    qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
+    zw = Eigen::Map<const Eigen::VectorXd>(yp_in, n);
+    rod::static_forces(model, qw, data);
+    rod::tendon_forces(model, qw, tension, data.tau);
+    rod::drag_force(model, data, zw, drag_work, nullptr);
+    Eigen::Map<Eigen::VectorXd> r(r_out, n);
+    r.noalias() = model.D * zw;
+    r.noalias() += model.K * qw;
+    r -= drag_work + data.tau + data.F_gravity + data.F_tip;
+    return r.allFinite() ? 0 : 1;
+  }
+
+  // IDA's iteration matrix dF/dq + c_j dF/dq_dot from the dominant linear terms: K + c_j (D - dF_drag/dq_dot)
+  // (the tendon, gravity and drag derivatives in q are left out, as in linear_jacobian).
+  int ida_jacobian(double c_j, const double* y_in, const double* yp_in, SUNMatrix J_out) {
+    qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
+    zw = Eigen::Map<const Eigen::VectorXd>(yp_in, n);
+    rod::static_forces(model, qw, data);
+    rod::drag_force(model, data, zw, drag_work, &dF_dv);
+    Eigen::Map<Eigen::MatrixXd> A(SUNDenseMatrix_Data(J_out), n, n);  // column-major
+    A = model.K;
+    A.noalias() += c_j * (model.D - dF_dv);
+    return A.allFinite() ? 0 : 1;
+  }
+
+  static int ida_residual_callback(realtype, N_Vector y_in, N_Vector yp_in, N_Vector r_out, void* user) {
+    try {
+      return static_cast<Impl*>(user)->residual(N_VGetArrayPointer(y_in), N_VGetArrayPointer(yp_in),
+                                                N_VGetArrayPointer(r_out));
+    } catch (...) {
+      return -1;
+    }
+  }
+
+  static int ida_jac_callback(realtype, realtype c_j, N_Vector y_in, N_Vector yp_in, N_Vector, SUNMatrix J_out,
+                              void* user, N_Vector, N_Vector, N_Vector) {
+    try {
+      return static_cast<Impl*>(user)->ida_jacobian(c_j, N_VGetArrayPointer(y_in), N_VGetArrayPointer(yp_in), J_out);
+    } catch (...) {
+      return -1;
+    }
+  }
+
   // WProblem (sim/rosenbrock_w.hpp) over the same right-hand side and W.
-  bool rhs(const Eigen::VectorXd& y_in, Eigen::VectorXd& f) override { return rhs(y_in.data(), f.data()) == 0; }
-  bool set_w(const Eigen::VectorXd& y_in) override { return linear_jacobian(y_in.data()); }
+  // second order f(y); first order, index-1 form: [q_dot; -G(q, q_dot)] with G the residual of eq. 3 (0 on the
+  // solution), for the mass matrix diag(I, 0): q' = q_dot, 0 = -G.
+  bool rhs(const Eigen::VectorXd& y_in, Eigen::VectorXd& f) override {
+    if (options.dynamics == Dynamics::second_order) return rhs(y_in.data(), f.data()) == 0;
+    f.head(n) = y_in.tail(n);
+    if (residual(y_in.data(), y_in.data() + n, f.data() + n) != 0) return false;
+    f.tail(n) = -f.tail(n);
+    return true;
+  }
+  bool set_w(const Eigen::VectorXd& y_in) override {
+    if (options.dynamics == Dynamics::second_order) return linear_jacobian(y_in.data());
+    // first order, index-1 form: W21 = -dG/dq ~ -K, W22 = -dG/dq_dot = -(D - dF_drag/dq_dot) at (q, q_dot)
+    qw = y_in.head(n);
+    zw = y_in.tail(n);
+    rod::static_forces(model, qw, data);
+    rod::drag_force(model, data, zw, drag_work, &dF_dv);
+    W21 = -model.K;
+    W22 = dF_dv - model.D;
+    return W22.allFinite();
+  }
   // second order: I - c W = [[I, -c I], [-c W21, I - c W22]] by its Schur complement S = I - c W22 - c^2 W21
-  // (x2 = S^-1 (b2 + c W21 b1), x1 = b1 + c x2); first order: I - c W21.
+  //   (x2 = S^-1 (b2 + c W21 b1), x1 = b1 + c x2);
+  // first order, index-1 form (mass matrix diag(I, 0)): diag(I, 0) - c W = [[I, -c I], [-c W21, -c W22]], by
+  //   S = -W22 - c W21 = (D - dF_drag/dq_dot) + c K:  x2 = S^-1 (b2 / c + W21 b1), x1 = b1 + c x2.
   bool factor(double c) override {
     w_c = c;
     if (options.dynamics == Dynamics::second_order) {
       S_work.noalias() = -c * W22;
       S_work.noalias() -= (c * c) * W21;
+      S_work.diagonal().array() += 1.0;
     } else {
-      S_work.noalias() = -c * W21;
+      S_work.noalias() = -W22;
+      S_work.noalias() -= c * W21;
     }
-    S_work.diagonal().array() += 1.0;
     S_lu.compute(S_work);
     return S_lu.matrixLU().diagonal().cwiseAbs().minCoeff() > 0.0;
   }
@@ -171,22 +243,18 @@ struct Simulator::Impl final : WProblem {
     if (options.dynamics == Dynamics::second_order) {
       f_work = b.tail(n);
       f_work.noalias() += w_c * (W21 * b.head(n));
-      b.tail(n) = S_lu.solve(f_work);
-      b.head(n) += w_c * b.tail(n);
     } else {
-      f_work = S_lu.solve(b);
-      b = f_work;
+      f_work = b.tail(n) / w_c;
+      f_work.noalias() += W21 * b.head(n);
     }
+    b.tail(n) = S_lu.solve(f_work);
+    b.head(n) += w_c * b.tail(n);
     return true;
   }
   void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) override {
-    if (options.dynamics == Dynamics::second_order) {
-      out.head(n) = v.tail(n);
-      out.tail(n).noalias() = W21 * v.head(n);
-      out.tail(n).noalias() += W22 * v.tail(n);
-    } else {
-      out.noalias() = W21 * v;
-    }
+    out.head(n) = v.tail(n);
+    out.tail(n).noalias() = W21 * v.head(n);
+    out.tail(n).noalias() += W22 * v.tail(n);
   }
 
   static int jac_callback(realtype, N_Vector y_in, N_Vector, SUNMatrix J_out, void* user, N_Vector, N_Vector, N_Vector) {
@@ -218,6 +286,7 @@ struct Simulator::Impl final : WProblem {
 
   void setup() {
     y = sundials::serial_vector(n_state, ctx);
+    if (options.method == Method::ida) yp = sundials::serial_vector(n_state, ctx);
     write_state();
     A.reset(sundials::check_created(SUNDenseMatrix(n_state, n_state, ctx), "SUNDenseMatrix"));
     // second order with the analytic Newton matrix: the block (Schur complement) solver; else dense LU
@@ -227,20 +296,23 @@ struct Simulator::Impl final : WProblem {
                                      "linear solver creation"));
     if (options.method == Method::bdf)
       setup_cvode();
+    else if (options.method == Method::ida)
+      setup_ida();
     else if (options.method == Method::esdirk)
       setup_arkstep();
     else
-      rw_atol = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(absolute_tolerances().get()), n_state);
+      rw_atol << Eigen::VectorXd::Constant(n, options.abs_tol), Eigen::VectorXd::Constant(n, rate_abs_tol());
     need_reinit = false;
   }
 
+  double rate_abs_tol() const { return options.rate_abs_tol < 0.0 ? 1e4 * options.abs_tol : options.rate_abs_tol; }
+
   // Absolute tolerances: abs_tol on q, rate_abs_tol on q_dot (second order).
   sundials::Vector absolute_tolerances() {
-    const double rate_abs_tol = options.rate_abs_tol < 0.0 ? 1e4 * options.abs_tol : options.rate_abs_tol;
     sundials::Vector atol = sundials::serial_vector(n_state, ctx);
     Eigen::Map<Eigen::VectorXd> a(N_VGetArrayPointer(atol.get()), n_state);
     a.head(n).setConstant(options.abs_tol);
-    if (options.dynamics == Dynamics::second_order) a.tail(n).setConstant(rate_abs_tol);
+    if (options.dynamics == Dynamics::second_order) a.tail(n).setConstant(rate_abs_tol());
     return atol;
   }
 
@@ -255,6 +327,20 @@ struct Simulator::Impl final : WProblem {
     check(CVodeSetErrHandlerFn(cvode.get(), error_callback, this), "CVodeSetErrHandlerFn");
     check(CVodeSetLinearSolver(cvode.get(), LS.get(), A.get()), "CVodeSetLinearSolver");
     if (options.analytic_jacobian) check(CVodeSetJacFn(cvode.get(), jac_callback), "CVodeSetJacFn");
+  }
+
+  // IDA on F(t, q, q_dot) = 0 (residual), started from the consistent q_dot of write_state().
+  void setup_ida() {
+    using sundials::check;
+    ida.reset(sundials::check_created(IDACreate(ctx), "IDACreate"));
+    check(IDAInit(ida.get(), ida_residual_callback, t, y.get(), yp.get()), "IDAInit");
+    check(IDASetUserData(ida.get(), this), "IDASetUserData");
+    const sundials::Vector atol = absolute_tolerances();
+    check(IDASVtolerances(ida.get(), options.rel_tol, atol.get()), "IDASVtolerances");
+    check(IDASetMaxNumSteps(ida.get(), options.max_steps), "IDASetMaxNumSteps");
+    check(IDASetErrHandlerFn(ida.get(), error_callback, this), "IDASetErrHandlerFn");
+    check(IDASetLinearSolver(ida.get(), LS.get(), A.get()), "IDASetLinearSolver");
+    if (options.analytic_jacobian) check(IDASetJacFn(ida.get(), ida_jac_callback), "IDASetJacFn");
   }
 
   // ARKStep, fully implicit (y' = f_I(t, y), no explicit part), an L-stable stiffly accurate ESDIRK table.
@@ -282,12 +368,19 @@ struct Simulator::Impl final : WProblem {
     double* p = N_VGetArrayPointer(y.get());
     Eigen::Map<Eigen::VectorXd>(p, n) = q;
     if (options.dynamics == Dynamics::second_order) Eigen::Map<Eigen::VectorXd>(p + n, n) = q_dot;
+    if (yp) Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(yp.get()), n) = q_dot;
+    if (options.method == Method::rosenbrock_w) rw_y << q, q_dot;
   }
 
   void read_state() {
     const double* p = N_VGetArrayPointer(y.get());
     q = Eigen::Map<const Eigen::VectorXd>(p, n);
     if (options.dynamics == Dynamics::second_order) q_dot = Eigen::Map<const Eigen::VectorXd>(p + n, n);
+    if (yp) q_dot = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(yp.get()), n);
+    if (options.method == Method::rosenbrock_w) {
+      q = rw_y.head(n);
+      q_dot = rw_y.tail(n);
+    }
   }
 
   SolverStats counters() const {
@@ -300,6 +393,12 @@ struct Simulator::Impl final : WProblem {
       nfi = w.rhs_evals;
       nje = w.w_evals;
       nsetups = w.factorizations;
+    } else if (options.method == Method::ida) {
+      check(IDAGetNumSteps(ida.get(), &nst), "IDAGetNumSteps");
+      check(IDAGetNumResEvals(ida.get(), &nfi), "IDAGetNumResEvals");
+      check(IDAGetNumLinResEvals(ida.get(), &nfeLS), "IDAGetNumLinResEvals");
+      check(IDAGetNumJacEvals(ida.get(), &nje), "IDAGetNumJacEvals");
+      check(IDAGetNumLinSolvSetups(ida.get(), &nsetups), "IDAGetNumLinSolvSetups");
     } else if (options.method == Method::bdf) {
       check(CVodeGetNumSteps(cvode.get(), &nst), "CVodeGetNumSteps");
       check(CVodeGetNumRhsEvals(cvode.get(), &nfi), "CVodeGetNumRhsEvals");
@@ -324,17 +423,25 @@ struct Simulator::Impl final : WProblem {
   //   BDF: CVodeReInit (its counters restart: added to the totals first).
   //   ESDIRK: ARKStepReset (counters, step size and Newton matrix kept; the first stage's f(t, y) is recomputed
   //           with the current input).
+  //   IDA: IDAReInit (counters restart as CVODE's); IDA and the first-order W-method from q_dot solved at the
+  //        current input (a consistent start of the index-1 form).
   void reinit() {
+    if (options.dynamics == Dynamics::first_order &&
+        (options.method == Method::ida || options.method == Method::rosenbrock_w))
+      update_first_order_rate();
     write_state();
     if (options.method == Method::rosenbrock_w) {
       if (fresh_step_size) rw.restart();
-    } else if (options.method == Method::bdf) {
+    } else if (options.method == Method::bdf || options.method == Method::ida) {
       const SolverStats c = counters();
       totals.steps += c.steps;
       totals.rhs_evals += c.rhs_evals;
       totals.jac_evals += c.jac_evals;
       totals.lin_setups += c.lin_setups;
-      sundials::check(CVodeReInit(cvode.get(), t, y.get()), "CVodeReInit");
+      if (options.method == Method::bdf)
+        sundials::check(CVodeReInit(cvode.get(), t, y.get()), "CVodeReInit");
+      else
+        sundials::check(IDAReInit(ida.get(), t, y.get(), yp.get()), "IDAReInit");
     } else {
       if (fresh_step_size) sundials::check(ARKStepSetInitStep(ark.get(), 0.0), "ARKStepSetInitStep");
       sundials::check(ARKStepReset(ark.get(), t, y.get()), "ARKStepReset");
@@ -354,15 +461,17 @@ struct Simulator::Impl final : WProblem {
     int flag = 0;
     std::string solver_name;
     if (options.method == Method::rosenbrock_w) {
-      rw_y = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(y.get()), n_state);
       double tw = t;
       const std::string why = rw.integrate(*this, tw, rw_y, t_target, options.rel_tol, rw_atol, options.max_steps);
       t_reached = tw;
-      Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(y.get()), n_state) = rw_y;
       if (!why.empty()) {
         flag = -1;
         solver_name = "Rosenbrock-W: " + why;
       }
+    } else if (options.method == Method::ida) {
+      sundials::check(IDASetStopTime(ida.get(), t_target), "IDASetStopTime");
+      flag = IDASolve(ida.get(), t_target, &t_reached, y.get(), yp.get(), IDA_NORMAL);
+      if (flag < 0) solver_name = "IDA " + sundials::take_flag_name(IDAGetReturnFlagName(flag), "failure");
     } else if (options.method == Method::bdf) {
       sundials::check(CVodeSetStopTime(cvode.get(), t_target), "CVodeSetStopTime");
       flag = CVode(cvode.get(), t_target, y.get(), &t_reached, CV_NORMAL);
@@ -382,7 +491,9 @@ struct Simulator::Impl final : WProblem {
     }
     t = t_target;
     read_state();
-    if (options.dynamics == Dynamics::first_order) update_first_order_rate();
+    // the explicit first-order form solves q_dot here; IDA and the W-method carry it (consistent to tolerance)
+    if (options.dynamics == Dynamics::first_order && (options.method == Method::bdf || options.method == Method::esdirk))
+      update_first_order_rate();
     if (!q.allFinite() || !q_dot.allFinite()) {
       failed = true;
       const std::string msg = "non-finite state at t = " + std::to_string(t) + " s";
@@ -402,6 +513,7 @@ std::string to_string(Method method) {
     case Method::rosenbrock_w: return "rosenbrock_w";
     case Method::esdirk: return "esdirk";
     case Method::bdf: return "bdf";
+    case Method::ida: return "ida";
   }
   return "?";
 }
@@ -412,6 +524,9 @@ Simulator::Simulator(std::shared_ptr<const rod::RodModel> model, SolverOptions o
     throw std::invalid_argument("Simulator: tolerances must be > 0 (rel_tol = " + std::to_string(options.rel_tol) +
                                 ", abs_tol = " + std::to_string(options.abs_tol) +
                                 ", rate_abs_tol = " + std::to_string(options.rate_abs_tol) + ")");
+  if (options.method == Method::ida && options.dynamics != Dynamics::first_order)
+    throw std::invalid_argument("Simulator: method ida integrates the first-order model (eq. 3) only; dynamics = " +
+                                to_string(options.dynamics));
   if (options.dynamics == Dynamics::first_order) {
     // D q_dot - F_drag = f (eq. 3) has a unique q_dot only for D = B^T (int Upsilon dX) B positive definite,
     // Upsilon = eta diag(I, 3J, 3J, 3A, A, A): every section needs a shear viscosity eta > 0.
@@ -451,7 +566,8 @@ void Simulator::set_tensions(const Eigen::VectorXd& tension) {
   if (tension != impl_->tension) {
     impl_->tension = tension;
     // a one-step method must at least recompute f at the step start: always reset ARKStep
-    if (impl_->options.reinit_on_input_change || impl_->options.method != Method::bdf) impl_->need_reinit = true;
+    const bool multistep = impl_->options.method == Method::bdf || impl_->options.method == Method::ida;
+    if (impl_->options.reinit_on_input_change || !multistep) impl_->need_reinit = true;
   }
 }
 
@@ -493,7 +609,15 @@ bool Simulator::right_hand_side(const Eigen::VectorXd& y, Eigen::VectorXd& y_dot
     throw std::invalid_argument("right_hand_side: y has " + std::to_string(y.size()) + " entries, the state " +
                                 std::to_string(impl_->n_state));
   y_dot.resize(impl_->n_state);
-  return impl_->rhs(y, y_dot);
+  return impl_->rhs(y.data(), y_dot.data()) == 0;
+}
+
+bool Simulator::first_order_residual(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot, Eigen::VectorXd& r) {
+  if (q.size() != impl_->n || q_dot.size() != impl_->n)
+    throw std::invalid_argument("first_order_residual: q and q_dot must have n_q = " + std::to_string(impl_->n) +
+                                " entries");
+  r.resize(impl_->n);
+  return impl_->residual(q.data(), q_dot.data(), r.data()) == 0;
 }
 
 double Simulator::time() const { return impl_->t; }

@@ -1,17 +1,22 @@
 #pragma once
-// Simulator: the PCS rod integrated in time by one of three methods (SolverOptions::method):
+// Simulator: the PCS rod integrated in time by one of four methods (SolverOptions::method):
 //   bdf           SUNDIALS CVODE, variable-order BDF (the default: validated to the known answers)
+//   ida           SUNDIALS IDA, variable-order BDF on the first-order model written as a residual (first order
+//                 only): F(q, q_dot) = D q_dot - F_drag(q, q_dot) - f(q) = 0 (eq. 3). IDA's Newton iteration
+//                 solves for q and q_dot together, so an evaluation is one pass of the forces without the
+//                 drag Newton that the explicit form y' = q_dot(q) runs inside every right-hand side
 //   esdirk        SUNDIALS ARKODE ARKStep, an L-stable stiffly accurate ESDIRK (one-step: ~8x fewer steps
 //                 under 100 Hz babbling, but ~16 right-hand sides per step for its Newton iterations)
 //   rosenbrock_w  ROS34PW2 (sim/rosenbrock_w.hpp): 4 right-hand sides per step and no Newton iteration, with
 //                 the analytic Newton matrix frozen over each advance()
-// BDF and ESDIRK use Newton with a direct linear solver: the n x n Schur complement of the Newton matrix for the
-// second-order model (sim/block_linear_solver.hpp), dense LU otherwise; the W-method the same Schur complement.
+// BDF, ESDIRK and IDA use Newton with a direct linear solver: the n x n Schur complement of the Newton matrix for
+// the second-order model (sim/block_linear_solver.hpp), dense LU otherwise; the W-method the same Schur complement.
 //
 //   second_order:  M(q) q_ddot + (C(q, q_dot) + D) q_dot + K q = tau(q) + F(q, q_dot)     (seed paper eq. 13)
 //                  state y = [q; q_dot] (2 n_q)
 //   first_order:   D q_dot - F_drag(q, q_dot) = tau(q) + F_gravity(q) + F_tip(q) - K q     (eq. 3: M, C dropped)
-//                  state y = q (n_q); q_dot solved at every right-hand side (sim/first_order.hpp)
+//                  state y = q (n_q); q_dot solved at every right-hand side (sim/first_order.hpp), or, with
+//                  ida, carried by the integrator beside q (y' = q_dot, consistent at every (re)start)
 //
 // Call order: construct -> [set_tensions] -> advance ... ; reset() at any time. Tensions are held constant
 // between set_tensions calls (zero-order hold); every advance() ends exactly on its target time (a stop time),
@@ -19,8 +24,9 @@
 //   ESDIRK, W: one-step, so nothing but the right-hand side at the start of the next step depends on the old
 //           input: at an input change ARKStep is reset there (its step size kept); the W-method carries its
 //           step size and evaluates W anew at the start of every advance().
-//   BDF:    its history spans the discontinuity: CVODE is re-initialized (order 1, a new step size) where the
-//           input actually changes or the state is set (unless reinit_on_input_change is false).
+//   BDF, IDA: its history spans the discontinuity: CVODE / IDA is re-initialized (order 1, a new step size)
+//           where the input actually changes or the state is set (unless reinit_on_input_change is false);
+//           IDA's q_dot is then solved anew from eq. 3 at the new input (a consistent start).
 // A failure (CVODE error, NaN, blow-up) is returned by advance() as a StepResult and logged; the
 // simulator then refuses to advance until reset() or set_state(). Nothing throws out of advance().
 
@@ -37,13 +43,14 @@ namespace softloop::sim {
 enum class Dynamics { second_order, first_order };
 std::string to_string(Dynamics dynamics);  // "second_order" | "first_order"
 
-enum class Method { rosenbrock_w, esdirk, bdf };
-std::string to_string(Method method);  // "rosenbrock_w" | "esdirk" | "bdf"
+enum class Method { rosenbrock_w, esdirk, bdf, ida };
+std::string to_string(Method method);  // "rosenbrock_w" | "esdirk" | "bdf" | "ida"
 
 struct SolverOptions {
   Dynamics dynamics = Dynamics::second_order;
   // bdf: CVODE (variable order 1-5); esdirk: ARKODE ARKStep, ESDIRK of order esdirk_order (3: ESDIRK324L2SA,
-  // 4: ESDIRK436L2SA, 5: ESDIRK547L2SA2, all L-stable and stiffly accurate); rosenbrock_w: ROS34PW2.
+  // 4: ESDIRK436L2SA, 5: ESDIRK547L2SA2, all L-stable and stiffly accurate); rosenbrock_w: ROS34PW2; ida: IDA
+  // (variable order 1-5), first_order only.
   Method method = Method::bdf;
   int esdirk_order = 4;
   // Defaults: the authors' RelTol 1e-4, and a looser absolute tolerance on the strain rates, which the
@@ -54,11 +61,12 @@ struct SolverOptions {
   double abs_tol = 1e-6;       // absolute tolerance of q [1/m, -]
   double rate_abs_tol = -1.0;  // absolute tolerance of q_dot (second order) [1/(m s), 1/s]; < 0: 1e4 abs_tol
   long max_steps = 200000; // steps (W: step attempts) allowed within one advance()
-  // BDF: re-initialize CVODE when the tensions change (true), or let its error control absorb the jump (false).
+  // BDF, IDA: re-initialize when the tensions change (true), or let the error control absorb the jump (false).
   bool reinit_on_input_change = true;
   // Newton iteration matrix from the dominant linear terms (true), or CVODE's difference quotients (false):
   //   second order: d(q_ddot)/dq ~ -M^-1 K, d(q_ddot)/dq_dot ~ -M^-1 (D - dF_drag/dq_dot)
   //   first order:  d(q_dot)/dq ~ -(D - dF_drag/dq_dot)^-1 K
+  //   ida:          dF/dq + c_j dF/dq_dot ~ K + c_j (D - dF_drag/dq_dot)
   // (gravity, tendon and Coriolis derivatives are left out; CVODE's modified Newton absorbs them).
   bool analytic_jacobian = true;
 };
@@ -77,8 +85,8 @@ struct StepResult {
 };
 
 struct SolverStats {
-  long steps = 0;      // internal steps (CVODE or ARKStep)
-  long rhs_evals = 0;  // right-hand side evaluations, those for difference-quotient Jacobians included
+  long steps = 0;      // internal steps (CVODE, ARKStep, IDA, the W-method)
+  long rhs_evals = 0;  // right-hand side evaluations (ida: residual evaluations), difference-quotient Jacobians' included
   long jac_evals = 0;  // Jacobian evaluations
   long lin_setups = 0; // factorizations of the Newton matrix
 };
@@ -86,7 +94,8 @@ struct SolverStats {
 class Simulator {
  public:
   // Computes the unloaded equilibrium (zero tension, gravity + buoyancy) by statics and starts there.
-  // Throws std::runtime_error if that equilibrium cannot be found or SUNDIALS cannot be set up.
+  // Throws std::runtime_error if that equilibrium cannot be found or SUNDIALS cannot be set up, and
+  // std::invalid_argument for options it cannot take (tolerances <= 0, ida with the second-order model).
   Simulator(std::shared_ptr<const rod::RodModel> model, SolverOptions options = {});
   ~Simulator();
   Simulator(const Simulator&) = delete;
@@ -111,6 +120,12 @@ class Simulator {
   // step (M not positive definite, a non-finite rate, no Newton convergence). For benchmarks and tests: it
   // does not move the simulator's state or time. No allocation once y_dot is sized.
   bool right_hand_side(const Eigen::VectorXd& y, Eigen::VectorXd& y_dot);
+
+  // The first-order model's residual (eq. 3) at the held tensions, the function IDA and the first-order
+  // W-method evaluate in place of right_hand_side: r = D q_dot - F_drag(q, q_dot) - tau(q) - F_gravity(q) -
+  // F_tip(q) + K q (n_q), 0 where q_dot is the rate right_hand_side gives at q. False if r is not finite. For
+  // benchmarks and tests: it does not move the simulator's state. No allocation once r is sized.
+  bool first_order_residual(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot, Eigen::VectorXd& r);
 
   double time() const;                        // [s]
   const Eigen::VectorXd& q() const;           // (n_q) generalized coordinates (strains)

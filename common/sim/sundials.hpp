@@ -1,11 +1,12 @@
 #pragma once
-// Owning handles for the SUNDIALS objects the simulator (CVODE, ARKODE ARKStep) and statics (KINSOL) use, and the one return-code check.
+// Owning handles for the SUNDIALS objects the simulator (CVODE, ARKODE ARKStep, IDA) and statics (KINSOL) use, and the one return-code check.
 //
 // Declare a Context before every object created in it: members are destroyed in reverse order, so the
 // solver memory, linear solver, matrix and vectors are freed before their context.
 
 #include <arkode/arkode_arkstep.h>
 #include <cvode/cvode.h>
+#include <ida/ida.h>
 #include <kinsol/kinsol.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -66,6 +67,9 @@ struct CVodeDeleter {
 struct ARKStepDeleter {
   void operator()(void* mem) const { ARKStepFree(&mem); }
 };
+struct IDADeleter {
+  void operator()(void* mem) const { IDAFree(&mem); }
+};
 struct KinsolDeleter {
   void operator()(void* mem) const { KINFree(&mem); }
 };
@@ -75,6 +79,7 @@ using Matrix = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
 using LinearSolver = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
 using CVodeMem = std::unique_ptr<void, CVodeDeleter>;
 using ARKStepMem = std::unique_ptr<void, ARKStepDeleter>;
+using IDAMem = std::unique_ptr<void, IDADeleter>;
 using KinsolMem = std::unique_ptr<void, KinsolDeleter>;
 
 // A serial vector of `size` entries; throws if it cannot be created.

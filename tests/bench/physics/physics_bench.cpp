@@ -1,7 +1,7 @@
 // The work the Simulator does per simulated second under random tendon babbling sampled at 100 Hz, water on:
 // the single-section arm (6 DoF) and the tapered 4-section arm (24 DoF), second- and first-order models, each
-// integration method (CVODE BDF, the default; ARKODE ESDIRK; the ROS34PW2 W-method); and the cost of one
-// right-hand side.
+// integration method (CVODE BDF, the default; ARKODE ESDIRK; the ROS34PW2 W-method; IDA on the first-order model's
+// residual); and the cost of one right-hand side.
 //
 //   build/bin/physics_bench                                   # all
 //   build/bin/physics_bench --benchmark_filter=Babbling
@@ -11,6 +11,8 @@
 //                          Jacobians, factorizations of the Newton matrix
 //   rhs_us                 the cost of one right-hand side of this model [us] (Simulator::right_hand_side),
 //                          timed in the same process
+//   res_us                 first order: the cost of one residual of eq. 3 [us] (Simulator::first_order_residual,
+//                          what IDA and the W-method evaluate instead; their "rhs" counts these)
 //   work                   CPU time per simulated second / rhs_us: the total work in right-hand-side equivalents
 //   tip_err_um             max over the 300 samples of |tip - tip of the tight solution| [um]; the tight
 //                          solution: CVODE BDF, rel 1e-9, abs 1e-11 (rates 1e-11), the same inputs
@@ -127,23 +129,46 @@ double rhs_cost_us(const std::shared_ptr<const rod::RodModel>& m, sim::Dynamics 
   return batch[2];
 }
 
-// Args: (method: 0 ROS34PW2 W-method, 1 CVODE BDF, 2 ARKODE ESDIRK; variant). Variant 0: the default
-// tolerances (rel 1e-4, abs 1e-6, rates 1e-2); BDF variant 1: without re-initialization at input changes;
-// ESDIRK variants 3, 5: the ESDIRK of that order; W-method and ESDIRK variant 30: rel 3e-4, abs 3e-6, rates
-// 3e-2 (3x looser).
+// One first-order residual (Simulator::first_order_residual) at the states of rhs_cost_us, q_dot 0.7 /s [us].
+double residual_cost_us(const std::shared_ptr<const rod::RodModel>& m) {
+  sim::Simulator sim(m, {.dynamics = sim::Dynamics::first_order});
+  sim.set_tensions(Eigen::VectorXd::Constant(m->n_tendons(), 1.0));
+  const int n = m->n_q();
+  Eigen::VectorXd q_a = Eigen::VectorXd::Constant(n, 0.3), q_b = q_a, rate = Eigen::VectorXd::Constant(n, 0.7), r(n);
+  q_b.array() += 1e-3;
+  std::vector<double> batch;
+  constexpr int kEvals = 2000;
+  for (int b = 0; b < 5; ++b) {
+    const double c0 = cpu_seconds();
+    for (int i = 0; i < kEvals; ++i) {
+      sim.first_order_residual(i % 2 == 0 ? q_a : q_b, rate, r);
+      benchmark::DoNotOptimize(r.data());
+    }
+    batch.push_back((cpu_seconds() - c0) / kEvals * 1e6);
+  }
+  std::sort(batch.begin(), batch.end());
+  return batch[2];
+}
+
+// Args: (method: 0 ROS34PW2 W-method, 1 CVODE BDF, 2 ARKODE ESDIRK, 3 IDA (first order); variant). Variant 0:
+// the default tolerances (rel 1e-4, abs 1e-6, rates 1e-2); BDF variant 1: without re-initialization at input
+// changes; ESDIRK variants 3, 5: the ESDIRK of that order; other variants v >= 2: every tolerance v / 10 times the
+// default (3: 3x tighter; 30: rel 3e-4, abs 3e-6, rates 3e-2; 100: 10x looser; 300: 30x looser).
 void babbling(benchmark::State& state, const std::string& name, sim::Dynamics dyn) {
   const auto m = model(name);
   sim::SolverOptions options;
   options.dynamics = dyn;
-  options.method = state.range(0) == 1 ? sim::Method::bdf
+  options.method = state.range(0) == 1   ? sim::Method::bdf
                    : state.range(0) == 2 ? sim::Method::esdirk
+                   : state.range(0) == 3 ? sim::Method::ida
                                          : sim::Method::rosenbrock_w;
   if (options.method == sim::Method::bdf && state.range(1) == 1) options.reinit_on_input_change = false;
-  if (options.method == sim::Method::esdirk && (state.range(1) == 3 || state.range(1) == 5))
-    options.esdirk_order = static_cast<int>(state.range(1));
-  if (state.range(1) == 30) {
-    options.rel_tol = 3e-4;
-    options.abs_tol = 3e-6;
+  const bool esdirk_order = options.method == sim::Method::esdirk && (state.range(1) == 3 || state.range(1) == 5);
+  if (esdirk_order) options.esdirk_order = static_cast<int>(state.range(1));
+  if (state.range(1) >= 2 && !esdirk_order) {
+    // v / 10 times rel 1e-4 and abs 1e-6 (rates: 1e4 abs_tol), each the double nearest to its decimal value
+    options.rel_tol = static_cast<double>(state.range(1)) / 1e5;
+    options.abs_tol = static_cast<double>(state.range(1)) / 1e7;
   }
   const std::vector<Eigen::Vector3d>& tight = tight_solution(name, dyn);
   sim::Simulator sim(m, options);
@@ -171,6 +196,7 @@ void babbling(benchmark::State& state, const std::string& name, sim::Dynamics dy
   state.counters["jac"] = static_cast<double>(s.jac_evals - before.jac_evals) / simulated;
   state.counters["lu"] = static_cast<double>(s.lin_setups - before.lin_setups) / simulated;
   state.counters["rhs_us"] = rhs_us;
+  if (dyn == sim::Dynamics::first_order) state.counters["res_us"] = residual_cost_us(m);
   state.counters["work"] = cpu / simulated * 1e6 / rhs_us;
   state.counters["tip_err_um"] = err * 1e6;
 }
@@ -180,10 +206,12 @@ void BM_Babbling_1section_first(benchmark::State& s) { babbling(s, "octopus-1sec
 void BM_Babbling_4section_second(benchmark::State& s) { babbling(s, "octopus-4section-tapered.pbtxt", sim::Dynamics::second_order); }
 void BM_Babbling_4section_first(benchmark::State& s) { babbling(s, "octopus-4section-tapered.pbtxt", sim::Dynamics::first_order); }
 #define SOFTLOOP_BABBLING_ARGS ->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 30})->Args({0, 0})->Args({0, 30})->Unit(benchmark::kMillisecond)->Iterations(3)
-BENCHMARK(BM_Babbling_1section_second) SOFTLOOP_BABBLING_ARGS;
-BENCHMARK(BM_Babbling_1section_first) SOFTLOOP_BABBLING_ARGS;
-BENCHMARK(BM_Babbling_4section_second) SOFTLOOP_BABBLING_ARGS;
-BENCHMARK(BM_Babbling_4section_first) SOFTLOOP_BABBLING_ARGS;
+// second order: also ESDIRK 30x looser and BDF 3x tighter (the cheapest settings within 10 um found for the arms);
+// first order: also IDA, and the W-method 10x looser
+BENCHMARK(BM_Babbling_1section_second) SOFTLOOP_BABBLING_ARGS->Args({2, 300});
+BENCHMARK(BM_Babbling_1section_first) SOFTLOOP_BABBLING_ARGS->Args({3, 0})->Args({3, 100})->Args({0, 100});
+BENCHMARK(BM_Babbling_4section_second) SOFTLOOP_BABBLING_ARGS->Args({1, 3});
+BENCHMARK(BM_Babbling_4section_first) SOFTLOOP_BABBLING_ARGS->Args({3, 0})->Args({3, 30});
 
 // One second-order right-hand side's terms: kinematics, M, C q_dot, forces, tendons (the LLT solve excluded).
 void rhs_terms(benchmark::State& state, const std::string& name) {

@@ -45,16 +45,23 @@ TEST_P(AdvanceAllocation, NothingAfterTheWarmUp) {
   EXPECT_EQ(softloop::test::allocations() - before_rhs, 0) << config << " " << to_string(dynamics);
 }
 
+std::string case_name(const ::testing::TestParamInfo<std::tuple<const char*, Dynamics, Method>>& info) {
+  return std::string(std::get<0>(info.param)[8] == '1' ? "OneSection" : "FourSections") +
+         (std::get<1>(info.param) == Dynamics::second_order ? "Second" : "First") + "_" +
+         to_string(std::get<2>(info.param));
+}
+
 INSTANTIATE_TEST_SUITE_P(
     ArmsModelsMethods, AdvanceAllocation,
     ::testing::Combine(::testing::Values("octopus-1section.pbtxt", "octopus-4section-tapered.pbtxt"),
                        ::testing::Values(Dynamics::second_order, Dynamics::first_order),
                        ::testing::Values(Method::bdf, Method::esdirk, Method::rosenbrock_w)),
-    [](const auto& info) {
-      return std::string(std::get<0>(info.param)[8] == '1' ? "OneSection" : "FourSections") +
-             (std::get<1>(info.param) == Dynamics::second_order ? "Second" : "First") + "_" +
-             to_string(std::get<2>(info.param));
-    });
+    case_name);
+// IDA integrates the first-order model only
+INSTANTIATE_TEST_SUITE_P(ArmsFirstOrderIda, AdvanceAllocation,
+                         ::testing::Combine(::testing::Values("octopus-1section.pbtxt", "octopus-4section-tapered.pbtxt"),
+                                            ::testing::Values(Dynamics::first_order), ::testing::Values(Method::ida)),
+                         case_name);
 
 TEST(AdvanceAllocation, TheCounterSeesAllocations) {
   const long before = softloop::test::allocations();

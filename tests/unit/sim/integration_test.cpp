@@ -94,6 +94,10 @@ TEST_P(Integration, TipWithinTenMicronsOfTheTightSolutionWithinTheWorkBudget) {
 constexpr const char* k1 = "octopus-1section.pbtxt";
 constexpr const char* k4 = "octopus-4section-tapered.pbtxt";
 constexpr Dynamics k2nd = Dynamics::second_order, k1st = Dynamics::first_order;
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
+  return std::string(info.param.config[8] == '1' ? "OneSection" : "FourSections") +
+         (info.param.dynamics == Dynamics::second_order ? "Second" : "First") + "_" + to_string(info.param.method);
+}
 INSTANTIATE_TEST_SUITE_P(ArmsModelsMethods, Integration,
                          // max_error: 3x the README's measured error of each case (deterministic)
                          ::testing::Values(Case{k1, k2nd, Method::bdf, 3 * 5.6e-6, 2000, 3000},
@@ -105,14 +109,15 @@ INSTANTIATE_TEST_SUITE_P(ArmsModelsMethods, Integration,
                                            Case{k4, k2nd, Method::esdirk, 3 * 55e-6, 400, 6500},
                                            Case{k4, k1st, Method::esdirk, 3 * 0.4e-6, 350, 6000},
                                            Case{k1, k2nd, Method::rosenbrock_w, 3 * 2.6e-6, 800, 4000},
-                                           Case{k1, k1st, Method::rosenbrock_w, 3 * 0.3e-6, 1000, 4500},
+                                           Case{k1, k1st, Method::rosenbrock_w, 3 * 0.25e-6, 1000, 4500},
                                            Case{k4, k2nd, Method::rosenbrock_w, 3 * 36e-6, 1000, 4500},
-                                           Case{k4, k1st, Method::rosenbrock_w, 3 * 1.8e-6, 800, 3500}),
-                         [](const auto& info) {
-                           return std::string(info.param.config[8] == '1' ? "OneSection" : "FourSections") +
-                                  (info.param.dynamics == Dynamics::second_order ? "Second" : "First") + "_" +
-                                  to_string(info.param.method);
-                         });
+                                           Case{k4, k1st, Method::rosenbrock_w, 3 * 6.8e-6, 1000, 4500}),
+                         case_name);
+// IDA integrates the first-order model only
+INSTANTIATE_TEST_SUITE_P(ArmsFirstOrderIda, Integration,
+                         ::testing::Values(Case{k1, k1st, Method::ida, 3 * 0.81e-6, 2500, 3500},
+                                           Case{k4, k1st, Method::ida, 3 * 1.3e-6, 2500, 3000}),
+                         case_name);
 
 // The quadrature claims of the README and the shipped configs: Gauss-Legendre points per piece against a
 // solution with twice as many, under the same 1 s of 100 Hz babbling, both at tight tolerances (so the
@@ -165,10 +170,11 @@ TEST(Quadrature, FourSectionsFourPointsAgainstEight) {
   EXPECT_LT(e3, 3 * 0.64e-3);
 }
 
-// The counters add up across input changes and resets (ARKStepReset keeps them; CVodeReInit does not).
+// The counters add up across input changes and resets (ARKStepReset keeps them; CVodeReInit and IDAReInit do not).
 TEST(Integration, CountersAccumulateAcrossInputChangesAndResets) {
-  for (Method method : {Method::esdirk, Method::bdf, Method::rosenbrock_w}) {
-    Simulator sim(rod::load_model(test::config_path("octopus-1section.pbtxt")), {.method = method});
+  for (Method method : {Method::esdirk, Method::bdf, Method::rosenbrock_w, Method::ida}) {
+    const Dynamics dynamics = method == Method::ida ? Dynamics::first_order : Dynamics::second_order;
+    Simulator sim(rod::load_model(test::config_path("octopus-1section.pbtxt")), {.dynamics = dynamics, .method = method});
     Eigen::VectorXd T = Eigen::VectorXd::Zero(3);
     long previous = 0;
     for (int k = 0; k < 20; ++k) {

@@ -56,6 +56,42 @@ TEST(Simulator, RightHandSideIsTheModelsRate) {
   }
 }
 
+// The residual form of eq. 3 (IDA, the first-order W-method) vanishes at the explicit form's rate and nowhere else
+// nearby: the two forms are one model.
+TEST(Simulator, FirstOrderResidualVanishesAtTheRightHandSidesRate) {
+  Simulator sim(one_section(), {.dynamics = Dynamics::first_order});
+  const int n = sim.model().n_q();
+  Eigen::VectorXd T(3);
+  T << 1.5, 0.0, 0.7;
+  sim.set_tensions(T);
+  Eigen::VectorXd q = sim.equilibrium(), rate, r;
+  q(1) += 0.3;  // bent away from the equilibrium: a rate of order 1/s
+  ASSERT_TRUE(sim.right_hand_side(q, rate));
+  ASSERT_GT(rate.cwiseAbs().maxCoeff(), 1e-2);
+  ASSERT_TRUE(sim.first_order_residual(q, rate, r));
+  Eigen::VectorXd scale = sim.model().K * q;
+  EXPECT_LT(r.cwiseAbs().maxCoeff(), 1e-10 * scale.cwiseAbs().maxCoeff());
+  Eigen::VectorXd off = rate;
+  off(0) += 1e-3 * rate.cwiseAbs().maxCoeff();
+  ASSERT_TRUE(sim.first_order_residual(q, off, r));
+  EXPECT_GT(r.cwiseAbs().maxCoeff(), 1e-6 * scale.cwiseAbs().maxCoeff());
+  EXPECT_THROW(sim.first_order_residual(Eigen::VectorXd::Zero(n + 1), rate, r), std::invalid_argument);
+}
+
+TEST(Simulator, IdaTakesTheFirstOrderModelOnly) {
+  EXPECT_THROW(Simulator(one_section(), {.dynamics = Dynamics::second_order, .method = Method::ida}),
+               std::invalid_argument);
+  Simulator sim(one_section(), {.dynamics = Dynamics::first_order, .method = Method::ida});
+  Eigen::VectorXd T(3);
+  T << 1.0, 0.0, 0.0;
+  sim.set_tensions(T);
+  ASSERT_TRUE(sim.advance(0.05).ok());
+  // the rate IDA carries is the model's rate at the state it reached (to its tolerance)
+  Eigen::VectorXd rate;
+  ASSERT_TRUE(sim.right_hand_side(sim.q(), rate));
+  EXPECT_LT((sim.q_dot() - rate).cwiseAbs().maxCoeff(), 1e-2 * rate.cwiseAbs().maxCoeff());
+}
+
 TEST(Simulator, SecondOrderStepSettlesOnTheStaticEquilibrium) {
   Simulator sim(one_section());
   Eigen::VectorXd T(3);
