@@ -88,6 +88,11 @@ class InMemoryTransport final : public Transport {
     for (const auto& [from, m] : bus_->history[i]) ep_->handlers[i](Message(m));
   }
 
+  void unsubscribe(Topic topic) override {
+    std::lock_guard lock(bus_->mutex);
+    ep_->handlers[static_cast<std::size_t>(topic)] = nullptr;
+  }
+
   void publish(const Message& message) override {
     std::lock_guard lock(bus_->mutex);
     if (ep_->closed) throw std::runtime_error(ep_->name + ": publish after close");

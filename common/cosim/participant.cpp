@@ -468,6 +468,19 @@ std::optional<RunResult> LockstepParticipant::act(const Clock& clock, const Step
   return std::nullopt;
 }
 
+// StepAcks are read only from upstream participants (rule 2), and the roster is the run's: without an upstream in
+// it, or in real time (nobody acks), the StepAck reader only costs deliveries (the lockstep is CPU-bound: each
+// delivery wakes a transport thread), so it is deleted.
+std::optional<RunResult> LockstepParticipant::drop_unneeded_acks(const Clock& clock) {
+  if (clock.lockstep && !missing_acks(clock, AckTable{}, options_.stage, inputs_, outputs_).empty()) return std::nullopt;
+  try {
+    transport_->unsubscribe(Topic::step_ack);
+  } catch (const std::exception& e) {
+    return fail(std::string("transport failure: ") + e.what(), steps_);
+  }
+  return std::nullopt;
+}
+
 // Lockstep: the StepAck of this step, with the counts of everything published so far
 std::optional<RunResult> LockstepParticipant::acknowledge(const Clock& clock) {
   if (!clock.lockstep) return std::nullopt;
@@ -514,6 +527,10 @@ RunResult LockstepParticipant::run(const StepFunction& on_step, const std::funct
       } catch (const std::exception& e) {
         return fail(std::string("transport failure: ") + e.what(), steps_);
       }
+    }
+    if (!acks_needed_checked_) {
+      acks_needed_checked_ = true;
+      if (auto r = drop_unneeded_acks(clock)) return *r;
     }
     watch_peers();
     if (!clock.lockstep && steady_clock::now() - last_beat_ > std::chrono::seconds(1)) {

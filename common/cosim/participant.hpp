@@ -178,6 +178,7 @@ class LockstepParticipant {
   std::optional<RunResult> await_inputs_briefly(const Clock& clock, const std::function<bool()>& stop_requested);
   std::optional<RunResult> act(const Clock& clock, const StepFunction& on_step);
   std::optional<RunResult> acknowledge(const Clock& clock);
+  std::optional<RunResult> drop_unneeded_acks(const Clock& clock);  // on the first Clock
 
   std::unique_ptr<Transport> transport_;
   ParticipantOptions options_;
@@ -197,6 +198,7 @@ class LockstepParticipant {
   std::uint64_t steps_ = 0;       // Clocks acted on
   bool started_ = false;          // a Clock was taken
   bool deadlines_set_ = false;    // real time: set_deadlines() done
+  bool acks_needed_checked_ = false;  // the first Clock's roster was asked whether StepAcks are needed
   std::chrono::steady_clock::time_point last_beat_{};
   // who this process is
   Identity identity_;

@@ -26,6 +26,9 @@ class Transport {
   virtual void advertise(Topic topic) = 0;
   // Delivers every sample of `topic` (every robot's) to `handler`. One handler per topic.
   virtual void subscribe(Topic topic, Handler handler) = 0;
+  // Stops the deliveries of `topic` (its reader is deleted: its writers stop sending to it); once it returns, the
+  // handler does not run again. Nothing if not subscribed.
+  virtual void unsubscribe(Topic topic) = 0;
   // Sends one sample on the topic of its type (advertised before). Throws std::runtime_error on failure.
   virtual void publish(const Message& message) = 0;
   // Waits up to `timeout` until every matched reader has acknowledged what was published; false on timeout.

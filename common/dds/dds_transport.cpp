@@ -304,6 +304,18 @@ class DdsTransport final : public cosim::Transport {
     if (!readers_[i]) throw std::runtime_error("cannot create a DataReader for " + name_of(topic) + refusal_);
   }
 
+  // The listener stays (listeners_[i]): Fast DDS has finished its last callback once delete_datareader returns.
+  void unsubscribe(cosim::Topic topic) override {
+    const auto i = static_cast<std::size_t>(topic);
+    fdds::DataReader* r = readers_[i];
+    if (!r) return;
+    r->set_listener(nullptr);
+    if (subscriber_->delete_datareader(r) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot delete the DataReader of " + name_of(topic));
+    }
+    readers_[i] = nullptr;
+  }
+
   void publish(const cosim::Message& message) override {
     const auto i = message.index();
     fdds::DataWriter* w = writers_[i];

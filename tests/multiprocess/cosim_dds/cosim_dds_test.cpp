@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -262,6 +264,50 @@ TEST(DdsLockstep, SameStatesOverDdsAsOverTheInMemoryBus) {
     EXPECT_EQ(over_dds[i].tip_position, reference[i].tip_position) << "state " << i;
     EXPECT_EQ(over_dds[i].tension, reference[i].tension) << "state " << i;
   }
+}
+
+// unsubscribe() deletes the reader: what is published after it is not delivered, and a second call does nothing.
+TEST(DdsTransport, NothingIsDeliveredAfterUnsubscribe) {
+  DomainOptions d;
+  d.domain_id = free_domain();
+  auto writer = make_transport(d), reader = make_transport(d);
+  writer->advertise(cosim::Topic::step_ack);
+  std::mutex m;
+  std::condition_variable cv;
+  std::vector<std::uint64_t> got;
+  reader->subscribe(cosim::Topic::step_ack, [&](cosim::Message&& msg) {
+    std::lock_guard lock(m);
+    got.push_back(std::get<cosim::StepAck>(msg).step);
+    cv.notify_all();
+  });
+  cosim::StepAck ack;
+  ack.robot_id = "unsub";
+  ack.participant = "sensing";
+  ack.step = 1;
+  // until matched: the writer republishes step 1 (TRANSIENT_LOCAL, KEEP_LAST per instance)
+  {
+    std::unique_lock lock(m);
+    for (int i = 0; i < 100 && got.empty(); ++i) {
+      lock.unlock();
+      writer->publish(cosim::Message(ack));
+      lock.lock();
+      cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return !got.empty(); });
+    }
+    ASSERT_FALSE(got.empty()) << "the reader never matched";
+  }
+  reader->unsubscribe(cosim::Topic::step_ack);
+  const std::size_t before = got.size();
+  ack.step = 2;
+  writer->publish(cosim::Message(ack));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  {
+    std::lock_guard lock(m);
+    EXPECT_EQ(got.size(), before);
+    for (std::uint64_t step : got) EXPECT_EQ(step, 1u);
+  }
+  reader->unsubscribe(cosim::Topic::step_ack);
+  reader->close();
+  writer->close();
 }
 
 TEST(DdsTransport, RejectsADomainOutOfRange) {

@@ -477,6 +477,7 @@ class SlowClock final : public Transport {
       handler(std::move(m));
     });
   }
+  void unsubscribe(Topic topic) override { inner_->unsubscribe(topic); }
   void publish(const Message& message) override { inner_->publish(message); }
   bool flush(std::chrono::milliseconds timeout) override { return inner_->flush(timeout); }
   void close() override { inner_->close(); }
@@ -586,6 +587,63 @@ TEST(LockstepRunStages, ASameStageReaderSeesTheOutputOfTheStepBefore) {
                                                  reader, bus.connect("physics")),
                            "seed " + std::to_string(seed));
   }
+}
+
+// What a participant's transport saw of the StepAcks: those delivered after its first Clock, and unsubscribe().
+struct AckCounts {
+  std::atomic<int> clocks{0}, acks_after_first_clock{0};
+  std::atomic<bool> unsubscribed{false};
+};
+
+// Counts into `counts` (which outlives the participant that owns this transport).
+class CountingAcks final : public Transport {
+ public:
+  CountingAcks(std::unique_ptr<Transport> inner, AckCounts& counts) : inner_(std::move(inner)), counts_(counts) {}
+  void advertise(Topic topic) override { inner_->advertise(topic); }
+  void subscribe(Topic topic, Handler handler) override {
+    if (topic != Topic::step_ack && topic != Topic::clock) return inner_->subscribe(topic, std::move(handler));
+    inner_->subscribe(topic, [this, topic, handler = std::move(handler)](Message&& m) {
+      if (topic == Topic::clock) counts_.clocks += 1;
+      if (topic == Topic::step_ack && counts_.clocks > 1) counts_.acks_after_first_clock += 1;
+      handler(std::move(m));
+    });
+  }
+  void unsubscribe(Topic topic) override {
+    if (topic == Topic::step_ack) counts_.unsubscribed = true;
+    inner_->unsubscribe(topic);
+  }
+  void publish(const Message& message) override { inner_->publish(message); }
+  bool flush(std::chrono::milliseconds timeout) override { return inner_->flush(timeout); }
+  void close() override { inner_->close(); }
+
+ private:
+  std::unique_ptr<Transport> inner_;
+  AckCounts& counts_;
+};
+
+// A participant without an upstream in the run's roster (the sensor: nobody below it publishes its inputs or shares
+// its outputs) drops its StepAck reader at the first Clock and gets no StepAck after it; the controller, whose
+// upstream the sensor is, keeps reading them. What each step takes is unchanged (the step before, as above).
+TEST(LockstepRunStages, AParticipantWithoutUpstreamStopsReadingStepAcks) {
+  InMemoryBus bus;
+  AckCounts s, c;
+  auto sensor = std::make_unique<CountingAcks>(bus.connect("sensor"), s);
+  auto controller = std::make_unique<CountingAcks>(bus.connect("controller"), c);
+  ParticipantOptions reader;
+  reader.name = "controller";
+  reader.stage = 2;
+  reader.inputs = {DataTopic::pose_measurement};
+  const Taken taken =
+      run_writer_and_reader(std::move(sensor), sensor_options(5000ms), std::move(controller), reader, bus.connect("physics"));
+  ASSERT_EQ(taken.step_times.size(), 30u);
+  for (std::size_t k = 0; k < taken.stamps.size(); ++k) {
+    ASSERT_EQ(taken.stamps[k].size(), 1u) << "step " << k;  // the sensor's sample of this very step (it is upstream)
+    EXPECT_EQ(taken.stamps[k][0], taken.step_times[k]) << "step " << k;
+  }
+  EXPECT_TRUE(s.unsubscribed);
+  EXPECT_EQ(s.acks_after_first_clock, 0);
+  EXPECT_FALSE(c.unsubscribed);
+  EXPECT_GE(c.acks_after_first_clock, 29);  // the sensor's acks of steps 1..29 at least
 }
 
 }  // namespace
