@@ -154,7 +154,8 @@ struct Simulator::Impl final : WProblem {
     return 0;
   }
 
-  // Method::ida, the first-order model as a residual (eq. 3): one pass of the forces, no drag Newton.
+  // The first-order model as a residual (eq. 3), what IDA and the first-order W-method evaluate: one pass of the
+  // forces, no drag Newton.
   //   F(q, q_dot) = D q_dot - F_drag(q, q_dot) - tau(q) - F_gravity(q) - F_tip(q) + K q
   // 0 ok, 1 recoverable (IDA retries with a smaller step).
   int residual(const double* y_in, const double* yp_in, double* r_out) {
@@ -201,8 +202,7 @@ struct Simulator::Impl final : WProblem {
     }
   }
 
-  // WProblem (sim/rosenbrock_w.hpp) over the same right-hand side and W.
-  // second order f(y); first order, index-1 form: [q_dot; -G(q, q_dot)] with G the residual of eq. 3 (0 on the
+  // WProblem (sim/rosenbrock_w.hpp). Second order: f(y) and the analytic Newton matrix; first order, index-1 form: [q_dot; -G(q, q_dot)] with G the residual of eq. 3 (0 on the
   // solution), for the mass matrix diag(I, 0): q' = q_dot, 0 = -G.
   bool rhs(const Eigen::VectorXd& y_in, Eigen::VectorXd& f) override {
     if (options.dynamics == Dynamics::second_order) return rhs(y_in.data(), f.data()) == 0;
@@ -307,7 +307,7 @@ struct Simulator::Impl final : WProblem {
 
   double rate_abs_tol() const { return options.rate_abs_tol < 0.0 ? 1e4 * options.abs_tol : options.rate_abs_tol; }
 
-  // Absolute tolerances: abs_tol on q, rate_abs_tol on q_dot (second order).
+  // CVODE's, ARKODE's and IDA's absolute tolerances: abs_tol on q, rate_abs_tol on q_dot (second order).
   sundials::Vector absolute_tolerances() {
     sundials::Vector atol = sundials::serial_vector(n_state, ctx);
     Eigen::Map<Eigen::VectorXd> a(N_VGetArrayPointer(atol.get()), n_state);

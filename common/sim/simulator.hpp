@@ -7,8 +7,9 @@
 //                 drag Newton that the explicit form y' = q_dot(q) runs inside every right-hand side
 //   esdirk        SUNDIALS ARKODE ARKStep, an L-stable stiffly accurate ESDIRK (one-step: ~8x fewer steps
 //                 under 100 Hz babbling, but ~16 right-hand sides per step for its Newton iterations)
-//   rosenbrock_w  ROS34PW2 (sim/rosenbrock_w.hpp): 4 right-hand sides per step and no Newton iteration, with
-//                 the analytic Newton matrix frozen over each advance()
+//   rosenbrock_w  ROS34PW2 (sim/rosenbrock_w.hpp): 4 evaluations per step and no Newton iteration, with the
+//                 analytic Newton matrix kept over each advance() (anew after a rejected step); the first-order
+//                 model as the index-1 DAE q' = z, 0 = -F(q, z) (F the residual of eq. 3, as for ida)
 // BDF, ESDIRK and IDA use Newton with a direct linear solver: the n x n Schur complement of the Newton matrix for
 // the second-order model (sim/block_linear_solver.hpp), dense LU otherwise; the W-method the same Schur complement.
 //
@@ -16,14 +17,15 @@
 //                  state y = [q; q_dot] (2 n_q)
 //   first_order:   D q_dot - F_drag(q, q_dot) = tau(q) + F_gravity(q) + F_tip(q) - K q     (eq. 3: M, C dropped)
 //                  state y = q (n_q); q_dot solved at every right-hand side (sim/first_order.hpp), or, with
-//                  ida, carried by the integrator beside q (y' = q_dot, consistent at every (re)start)
+//                  ida and rosenbrock_w, carried by the integrator beside q (consistent at every (re)start)
 //
 // Call order: construct -> [set_tensions] -> advance ... ; reset() at any time. Tensions are held constant
 // between set_tensions calls (zero-order hold); every advance() ends exactly on its target time (a stop time),
 // so an input change always falls on a step boundary.
 //   ESDIRK, W: one-step, so nothing but the right-hand side at the start of the next step depends on the old
 //           input: at an input change ARKStep is reset there (its step size kept); the W-method carries its
-//           step size and evaluates W anew at the start of every advance().
+//           step size and evaluates W anew at the start of every advance() (first order: from the q_dot
+//           solved at the new input).
 //   BDF, IDA: its history spans the discontinuity: CVODE / IDA is re-initialized (order 1, a new step size)
 //           where the input actually changes or the state is set (unless reinit_on_input_change is false);
 //           IDA's q_dot is then solved anew from eq. 3 at the new input (a consistent start).
@@ -59,7 +61,8 @@ struct SolverOptions {
   // solution, below the quadrature error, at 1.8x / 2.7x fewer steps than with rate_abs_tol = abs_tol.
   double rel_tol = 1e-4;       // relative tolerance
   double abs_tol = 1e-6;       // absolute tolerance of q [1/m, -]
-  double rate_abs_tol = -1.0;  // absolute tolerance of q_dot (second order) [1/(m s), 1/s]; < 0: 1e4 abs_tol
+  double rate_abs_tol = -1.0;  // absolute tolerance of q_dot (second order; first order with rosenbrock_w)
+                               // [1/(m s), 1/s]; < 0: 1e4 abs_tol
   long max_steps = 200000; // steps (W: step attempts) allowed within one advance()
   // BDF, IDA: re-initialize when the tensions change (true), or let the error control absorb the jump (false).
   bool reinit_on_input_change = true;
