@@ -518,6 +518,14 @@ std::string to_string(Method method) {
   return "?";
 }
 
+const std::map<std::string, Method>& method_names() {
+  static const std::map<std::string, Method> names{{"bdf", Method::bdf},
+                                                   {"esdirk", Method::esdirk},
+                                                   {"rosenbrock_w", Method::rosenbrock_w},
+                                                   {"ida", Method::ida}};
+  return names;
+}
+
 Simulator::Simulator(std::shared_ptr<const rod::RodModel> model, SolverOptions options) {
   if (!model) throw std::invalid_argument("Simulator: null model");
   if (!(options.rel_tol > 0.0) || !(options.abs_tol > 0.0) || options.rate_abs_tol == 0.0)

@@ -37,6 +37,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <map>
 #include <memory>
 #include <string>
 
@@ -47,6 +48,7 @@ std::string to_string(Dynamics dynamics);  // "second_order" | "first_order"
 
 enum class Method { rosenbrock_w, esdirk, bdf, ida };
 std::string to_string(Method method);  // "rosenbrock_w" | "esdirk" | "bdf" | "ida"
+const std::map<std::string, Method>& method_names();  // to_string's inverse (the --method values)
 
 struct SolverOptions {
   Dynamics dynamics = Dynamics::second_order;

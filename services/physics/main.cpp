@@ -39,6 +39,11 @@ int main(int argc, char** argv) {
       ->transform(CLI::CheckedTransformer(std::map<std::string, sim::Dynamics>{
           {"second", sim::Dynamics::second_order}, {"first", sim::Dynamics::first_order}}))
       ->default_str("second");
+  cli.add_option("--method", solver.method,
+                 "integrator: bdf (CVODE), esdirk (ARKODE ESDIRK436), rosenbrock_w (ROS34PW2; the fastest for "
+                 "--dynamics first) or ida (IDA, --dynamics first only)")
+      ->transform(CLI::CheckedTransformer(sim::method_names()))
+      ->default_str("bdf");
   cli.add_option("--rel-tol", rel_tol, "integrator relative tolerance (default: the simulator's)");
   cli.add_option("--abs-tol", abs_tol, "integrator absolute tolerance (default: the simulator's)");
   cli.add_option("--initial", initial,
@@ -134,10 +139,10 @@ int main(int argc, char** argv) {
     }
     service.domain.participant_name = "softloop-physics";
     cosim::ClockMaster master(dds::make_transport(service.domain), m);
-    spdlog::info("{} ({} dofs, {} tendons, {} order) on domain {}, robot {}; waiting for: {}", model_path,
+    spdlog::info("{} ({} dofs, {} tendons, {} order, {}) on domain {}, robot {}; waiting for: {}", model_path,
                  model->n_q(), model->n_tendons(),
-                 solver.dynamics == sim::Dynamics::first_order ? "first" : "second", service.domain.domain_id, m.robot_id,
-                 participants.empty() ? "nobody" : participants);
+                 solver.dynamics == sim::Dynamics::first_order ? "first" : "second", sim::to_string(solver.method),
+                 service.domain.domain_id, m.robot_id, participants.empty() ? "nobody" : participants);
     const auto t0 = std::chrono::steady_clock::now();
     const cosim::RunResult r = master.run(plant, [] { return app::stop_requested(); });
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

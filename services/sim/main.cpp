@@ -28,9 +28,9 @@ int main(int argc, char** argv) {
       ->transform(CLI::CheckedTransformer(std::map<std::string, sim::Dynamics>{
           {"second", sim::Dynamics::second_order}, {"first", sim::Dynamics::first_order}}));
   cli.add_option("--method", o.method,
-                 "integrator: bdf (CVODE, the default), esdirk (ARKODE ESDIRK436), rosenbrock_w (ROS34PW2) or ida (IDA on the first-order model's residual; --dynamics first)")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, sim::Method>{
-          {"bdf", sim::Method::bdf}, {"esdirk", sim::Method::esdirk}, {"rosenbrock_w", sim::Method::rosenbrock_w}, {"ida", sim::Method::ida}}));
+                 "integrator: bdf (CVODE, the default), esdirk (ARKODE ESDIRK436), rosenbrock_w (ROS34PW2) or ida "
+                 "(IDA on the first-order model's residual; --dynamics first)")
+      ->transform(CLI::CheckedTransformer(sim::method_names()));
   cli.add_option("--initial", o.initial,
                  "initial state: rest (unloaded equilibrium, default), straight (xi = xi*, at rest), or a CSV "
                  "from an earlier run (its last row's q0.. and, if present, qd0.. columns)");

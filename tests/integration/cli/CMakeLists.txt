@@ -22,7 +22,7 @@ foreach(exe ${softloop_executables})
 endforeach()
 # Issue 14's findings on the real executables (tests/integration/cli/bad_input.sh).
 if(TARGET softloop-controller AND TARGET softloop-physics)
-  foreach(case commands_csv strain_flag)
+  foreach(case commands_csv strain_flag method)
     add_test(NAME bad_input.${case}
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} ${case})
     set_tests_properties(bad_input.${case} PROPERTIES LABELS integration TIMEOUT 60)

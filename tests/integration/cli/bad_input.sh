@@ -5,6 +5,8 @@
 #                  (only commands.csv.partial), and refuses a --commands-csv that names its --robot-model
 #   strain_flag    softloop-physics started outside the model's strain domain logs it and counts the states
 #                  in its report (states_outside_domain); the config with tension_max 50 is refused on load
+#   method         softloop-physics --method: the first-order model under the W-method runs and says so; ida with
+#                  the second-order model is refused naming both
 set -u
 bin=$1 src=$2 case=$3
 dir=$(mktemp -d "/tmp/softloop-bad-input-$case-XXXXXX")
@@ -50,6 +52,17 @@ case $case in
       && fail "tension_max 50 was accepted"
     grep -q "fifty.pbtxt: tendons\[1\].tension_max = 50: outside the model's domain" "$dir/fifty.log" \
       || fail "the refusal does not name file, field and value: $(cat "$dir/fifty.log")"
+    ;;
+  method)
+    "$bin/softloop-physics" --model "$model" --dynamics first --method rosenbrock_w --domain $domain --duration 0.5 \
+      --out "$dir/states.csv" >"$dir/physics.log" 2>&1 || fail "softloop-physics exited $?"
+    grep -q "first order, rosenbrock_w" "$dir/physics.log" || fail "the log does not name the model and method"
+    rows=$(($(wc -l <"$dir/states.csv") - 1))
+    [ "$rows" -eq 50 ] || fail "$rows states for 0.5 s at 100 Hz"
+    "$bin/softloop-physics" --model "$model" --dynamics second --method ida --domain $domain --duration 0.1 \
+      >"$dir/ida.log" 2>&1 && fail "ida with the second-order model was accepted"
+    grep -q "method ida integrates the first-order model (eq. 3) only; dynamics = second_order" "$dir/ida.log" \
+      || fail "the refusal does not name the method and the dynamics: $(cat "$dir/ida.log")"
     ;;
   *) fail "unknown case" ;;
 esac
