@@ -138,6 +138,30 @@ TEST(Simulator, ReportsAFailureAndRecoversByReset) {
   EXPECT_TRUE(sim.advance(0.001).ok());
 }
 
+// The same for the first-order model under every method (IDA and the W-method carry q_dot in the integrator): a
+// step budget too small for 1 s of a pull on T0 is reported as a failure naming the integrator, the simulator refuses
+// to go on, and reset() clears it.
+TEST(Simulator, FirstOrderFailuresAreReportedUnderEveryMethod) {
+  for (Method method : {Method::bdf, Method::esdirk, Method::rosenbrock_w, Method::ida}) {
+    Simulator sim(one_section(), {.dynamics = Dynamics::first_order, .method = method, .max_steps = 2});
+    Eigen::VectorXd T(3);
+    T << 3.0, 0.0, 0.0;
+    sim.set_tensions(T);
+    const StepResult r = sim.advance(1.0);
+    EXPECT_FALSE(r.ok()) << to_string(method);
+    EXPECT_EQ(r.status, StepStatus::solver_failure) << to_string(method);
+    const std::string name = method == Method::bdf ? "CVODE" : method == Method::esdirk ? "ARKStep"
+                             : method == Method::ida ? "IDA" : "Rosenbrock-W";
+    EXPECT_NE(r.message.find(name), std::string::npos) << r.message;
+    EXPECT_TRUE(sim.failed()) << to_string(method);
+    EXPECT_FALSE(sim.advance(0.01).ok()) << to_string(method);  // refused until reset
+    sim.reset();
+    EXPECT_FALSE(sim.failed()) << to_string(method);
+    EXPECT_EQ(sim.time(), 0.0);
+    EXPECT_EQ(sim.q(), sim.equilibrium()) << to_string(method);
+  }
+}
+
 TEST(Simulator, ZeroOrderHoldIsIndependentOfTheCallPattern) {
   // Advancing 0.2 s in one call or in 20 calls with the same held input gives the same state.
   Eigen::VectorXd T(3);
