@@ -153,7 +153,7 @@ double residual_cost_us(const std::shared_ptr<const rod::RodModel>& m) {
 // Args: (method: 0 ROS34PW2 W-method, 1 CVODE BDF, 2 ARKODE ESDIRK, 3 IDA (first order); variant). Variant 0:
 // the default tolerances (rel 1e-4, abs 1e-6, rates 1e-2); BDF variant 1: without re-initialization at input
 // changes; ESDIRK variants 3, 5: the ESDIRK of that order; other variants v >= 2: every tolerance v / 10 times the
-// default (3: 3x tighter; 30: rel 3e-4, abs 3e-6, rates 3e-2; 100: 10x looser; 300: 30x looser).
+// default (3: 0.3 times, rel 3e-5; 30: rel 3e-4, abs 3e-6, rates 3e-2; 100: 10x looser; 300: 30x looser).
 void babbling(benchmark::State& state, const std::string& name, sim::Dynamics dyn) {
   const auto m = model(name);
   sim::SolverOptions options;
@@ -206,7 +206,7 @@ void BM_Babbling_1section_first(benchmark::State& s) { babbling(s, "octopus-1sec
 void BM_Babbling_4section_second(benchmark::State& s) { babbling(s, "octopus-4section-tapered.pbtxt", sim::Dynamics::second_order); }
 void BM_Babbling_4section_first(benchmark::State& s) { babbling(s, "octopus-4section-tapered.pbtxt", sim::Dynamics::first_order); }
 #define SOFTLOOP_BABBLING_ARGS ->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 30})->Args({0, 0})->Args({0, 30})->Unit(benchmark::kMillisecond)->Iterations(3)
-// second order: also ESDIRK 30x looser and BDF 3x tighter (the cheapest settings within 10 um found for the arms);
+// second order: also ESDIRK 30x looser and BDF at 0.3 times (rel 3e-5) (the cheapest settings within 10 um found for the arms);
 // first order: also IDA, and the W-method 10x looser
 BENCHMARK(BM_Babbling_1section_second) SOFTLOOP_BABBLING_ARGS->Args({2, 300});
 BENCHMARK(BM_Babbling_1section_first) SOFTLOOP_BABBLING_ARGS->Args({3, 0})->Args({3, 100})->Args({0, 100});
