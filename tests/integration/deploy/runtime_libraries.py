@@ -24,10 +24,14 @@ def installed_packages(dockerfile):
         listed.update(w for w in m.group(1).split() if not w.startswith("-"))
     if not listed:
         sys.exit(f"{dockerfile}: no apt-get install line")
-    closure = subprocess.run(
+    depends = subprocess.run(
         ["apt-cache", "depends", "--recurse", "--no-recommends", "--no-suggests", "--no-conflicts", "--no-breaks",
          "--no-replaces", "--no-enhances", *sorted(listed)],
-        capture_output=True, text=True, check=True).stdout
+        capture_output=True, text=True)
+    if depends.returncode != 0:
+        sys.exit(f"{dockerfile}: apt-cache cannot resolve the image's packages (no package lists? apt-get update): "
+                 f"{depends.stderr.strip()}")
+    closure = depends.stdout
     pulled = {line.strip() for line in closure.splitlines() if line and not line.startswith(" ")}
     pulled |= {line.split(":", 1)[1].strip() for line in closure.splitlines() if "Depends:" in line}
     base = subprocess.run(["dpkg-query", "-W", "-f", "${Package} ${Priority}\n"], capture_output=True, text=True,
