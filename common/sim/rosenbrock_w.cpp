@@ -32,25 +32,22 @@ RosenbrockW::RosenbrockW(int size) {
 
 std::string RosenbrockW::integrate(WProblem& p, double& t, Eigen::VectorXd& y, double t_end, double rtol,
                                    const Eigen::VectorXd& atol, long max_steps) {
-  if (!p.set_w(y)) return "W (the Jacobian) could not be evaluated at t = " + std::to_string(t);
-  ++stats_.w_evals;
   const double span = t_end - t;
   if (h_ <= 0.0) h_ = std::min(span, 1e-4);
   long attempts = 0;
   double factored = -1.0;  // c = h gamma of the current factorization
-  bool rejected = false;   // the last attempt was rejected: W anew at y
+  bool stale = true;       // W is to be evaluated at y: at the start, and after a rejected attempt
   while (t < t_end) {
     if (++attempts > max_steps) return "more than " + std::to_string(max_steps) + " step attempts before t = " + std::to_string(t_end);
     const bool last = t + h_ >= t_end - 1e-12 * span;
     const double h = last ? t_end - t : h_;
     if (h < 1e-14 * std::max(1.0, std::abs(t))) return "step size underflow at t = " + std::to_string(t);
     bool ok = true;
-    if (rejected) {
-      ok = p.set_w(y);
+    if (stale) {
       ++stats_.w_evals;
+      if (!p.set_w(y)) return "W (the Jacobian) could not be evaluated at t = " + std::to_string(t);
       factored = -1.0;
-      rejected = false;
-      if (!ok) return "W (the Jacobian) could not be evaluated at t = " + std::to_string(t);
+      stale = false;
     }
     const double c = h * kGamma;
     if (c != factored) {
@@ -91,7 +88,7 @@ std::string RosenbrockW::integrate(WProblem& p, double& t, Eigen::VectorXd& y, d
     }
     if (!ok) {
       ++stats_.rejected;
-      rejected = true;
+      stale = true;
       h_ = 0.25 * h;
       continue;
     }
@@ -105,7 +102,7 @@ std::string RosenbrockW::integrate(WProblem& p, double& t, Eigen::VectorXd& y, d
       h_ = last && h < h_ ? std::max(h_, proposal) : proposal;
     } else {
       ++stats_.rejected;
-      rejected = true;
+      stale = true;
       h_ = h * std::min(1.0, factor);
     }
   }

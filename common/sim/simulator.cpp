@@ -171,13 +171,19 @@ struct Simulator::Impl final : WProblem {
     return r.allFinite() ? 0 : 1;
   }
 
+  // dF_dv = dF_drag/dq_dot at (q, q_dot) = (y_in, z_in): the residual's derivative in q_dot is D - dF_dv.
+  bool residual_rate_jacobian(const double* y_in, const double* z_in) {
+    qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
+    zw = Eigen::Map<const Eigen::VectorXd>(z_in, n);
+    rod::static_forces(model, qw, data);
+    rod::drag_force(model, data, zw, drag_work, &dF_dv);
+    return dF_dv.allFinite();
+  }
+
   // IDA's iteration matrix dF/dq + c_j dF/dq_dot from the dominant linear terms: K + c_j (D - dF_drag/dq_dot)
   // (the tendon, gravity and drag derivatives in q are left out, as in linear_jacobian).
   int ida_jacobian(double c_j, const double* y_in, const double* yp_in, SUNMatrix J_out) {
-    qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
-    zw = Eigen::Map<const Eigen::VectorXd>(yp_in, n);
-    rod::static_forces(model, qw, data);
-    rod::drag_force(model, data, zw, drag_work, &dF_dv);
+    if (!residual_rate_jacobian(y_in, yp_in)) return 1;
     Eigen::Map<Eigen::MatrixXd> A(SUNDenseMatrix_Data(J_out), n, n);  // column-major
     A = model.K;
     A.noalias() += c_j * (model.D - dF_dv);
@@ -214,13 +220,10 @@ struct Simulator::Impl final : WProblem {
   bool set_w(const Eigen::VectorXd& y_in) override {
     if (options.dynamics == Dynamics::second_order) return linear_jacobian(y_in.data());
     // first order, index-1 form: W21 = -dG/dq ~ -K, W22 = -dG/dq_dot = -(D - dF_drag/dq_dot) at (q, q_dot)
-    qw = y_in.head(n);
-    zw = y_in.tail(n);
-    rod::static_forces(model, qw, data);
-    rod::drag_force(model, data, zw, drag_work, &dF_dv);
+    if (!residual_rate_jacobian(y_in.data(), y_in.data() + n)) return false;
     W21 = -model.K;
     W22 = dF_dv - model.D;
-    return W22.allFinite();
+    return true;
   }
   // second order: I - c W = [[I, -c I], [-c W21, I - c W22]] by its Schur complement S = I - c W22 - c^2 W21
   //   (x2 = S^-1 (b2 + c W21 b1), x1 = b1 + c x2);

@@ -100,10 +100,24 @@ const std::vector<Eigen::Vector3d>& tight_solution(const std::string& name, sim:
 
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
+// The CPU cost of one call of evaluate(i) [us]: the median of 5 batches of 2000 calls, i = 0..1999 in each.
+template <typename Evaluate>
+double median_cost_us(Evaluate evaluate) {
+  std::vector<double> batch;
+  constexpr int kEvals = 2000;  // even: as many calls of each of two alternating states
+  for (int b = 0; b < 5; ++b) {
+    const double c0 = cpu_seconds();
+    for (int i = 0; i < kEvals; ++i) evaluate(i);
+    batch.push_back((cpu_seconds() - c0) / kEvals * 1e6);
+  }
+  std::sort(batch.begin(), batch.end());
+  return batch[2];
+}
+
 // One right-hand side of the Simulator (Simulator::right_hand_side, the function the integrator calls) at
-// babbling-like states [us] (median of 5 batches): every strain 0.3 from the reference (and strain rates 0.7
-// /s, second order), 1 N on every tendon. The evaluations alternate between this state and one 1e-3 away in
-// q, so that the first-order drag Newton starts, as inside a step, from the rate at a nearby state.
+// babbling-like states [us]: every strain 0.3 from the reference (and strain rates 0.7 /s, second order), 1 N on
+// every tendon. The evaluations alternate between this state and one 1e-3 away in q, so that the first-order drag
+// Newton starts, as inside a step, from the rate at a nearby state.
 double rhs_cost_us(const std::shared_ptr<const rod::RodModel>& m, sim::Dynamics dyn) {
   sim::Simulator sim(m, {.dynamics = dyn});
   sim.set_tensions(Eigen::VectorXd::Constant(m->n_tendons(), 1.0));
@@ -115,18 +129,10 @@ double rhs_cost_us(const std::shared_ptr<const rod::RodModel>& m, sim::Dynamics 
   y_b.head(n).array() += 1e-3;
   Eigen::VectorXd y_dot(n_state);
   sim.right_hand_side(y_b, y_dot);
-  std::vector<double> batch;
-  constexpr int kEvals = 2000;  // even: as many of each state
-  for (int b = 0; b < 5; ++b) {
-    const double c0 = cpu_seconds();
-    for (int i = 0; i < kEvals; ++i) {
-      sim.right_hand_side(i % 2 == 0 ? y_a : y_b, y_dot);
-      benchmark::DoNotOptimize(y_dot.data());
-    }
-    batch.push_back((cpu_seconds() - c0) / kEvals * 1e6);
-  }
-  std::sort(batch.begin(), batch.end());
-  return batch[2];
+  return median_cost_us([&](int i) {
+    sim.right_hand_side(i % 2 == 0 ? y_a : y_b, y_dot);
+    benchmark::DoNotOptimize(y_dot.data());
+  });
 }
 
 // One first-order residual (Simulator::first_order_residual) at the states of rhs_cost_us, q_dot 0.7 /s [us].
@@ -136,18 +142,10 @@ double residual_cost_us(const std::shared_ptr<const rod::RodModel>& m) {
   const int n = m->n_q();
   Eigen::VectorXd q_a = Eigen::VectorXd::Constant(n, 0.3), q_b = q_a, rate = Eigen::VectorXd::Constant(n, 0.7), r(n);
   q_b.array() += 1e-3;
-  std::vector<double> batch;
-  constexpr int kEvals = 2000;
-  for (int b = 0; b < 5; ++b) {
-    const double c0 = cpu_seconds();
-    for (int i = 0; i < kEvals; ++i) {
-      sim.first_order_residual(i % 2 == 0 ? q_a : q_b, rate, r);
-      benchmark::DoNotOptimize(r.data());
-    }
-    batch.push_back((cpu_seconds() - c0) / kEvals * 1e6);
-  }
-  std::sort(batch.begin(), batch.end());
-  return batch[2];
+  return median_cost_us([&](int i) {
+    sim.first_order_residual(i % 2 == 0 ? q_a : q_b, rate, r);
+    benchmark::DoNotOptimize(r.data());
+  });
 }
 
 // Args: (method: 0 ROS34PW2 W-method, 1 CVODE BDF, 2 ARKODE ESDIRK, 3 IDA (first order); variant). Variant 0:
