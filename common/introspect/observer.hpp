@@ -68,7 +68,8 @@ class Observer {
 
   // Creates a reader of `topic` once a writer (or, before any writer, a reader) and the type are known (QoS from
   // choose_reader_qos, or choose_reader_qos_from_readers; `live`: then live_only, for a rate measurement). Returns
-  // nothing when they are not known yet; throws std::runtime_error when Fast DDS refuses the reader.
+  // nothing when they are not known yet; throws std::runtime_error when Fast DDS refuses the reader. on_sample
+  // runs on Fast DDS threads until close(): what it uses must live until then.
   std::optional<Subscription> subscribe(const std::string& topic, OnSample on_sample, bool live = false);
 
   std::uint64_t incompatible_qos() const;  // requested-incompatible-QoS events of our readers

@@ -158,6 +158,13 @@ int info(Observer& obs, const Options& o, TopicSummary& s) {
 int listen(Observer& obs, const std::string& verb, const Options& o, TopicSummary& s) {
   std::mutex m;
   std::vector<Received> queue, batch;
+  // The subscription's callback uses m and queue: the observer is closed (no callback runs after that) before they
+  // go out of scope, on every return. Left open, a sample arriving after the return locked a dead mutex in a Fast
+  // DDS thread holding the reader's lock, and main's close() then waited on that lock forever.
+  struct CloseOnReturn {
+    Observer& obs;
+    ~CloseOnReturn() { obs.close(); }
+  } close_on_return{obs};
   std::optional<Subscription> sub;
   const auto wait_end = SteadyClock::now() + std::chrono::duration<double>(o.wait_s);
   std::string topic;
