@@ -7,7 +7,7 @@
 #include "rod/tendon.hpp"
 #include "sim/block_linear_solver.hpp"
 #include "sim/first_order.hpp"
-#include "sim/rosenbrock_w.hpp"
+#include "sim/rosenbrock.hpp"
 #include "sim/statics.hpp"
 #include "sim/sundials.hpp"
 
@@ -24,7 +24,7 @@
 
 namespace softloop::sim {
 
-struct Simulator::Impl final : WProblem {
+struct Simulator::Impl final : RosenbrockProblem {
   std::shared_ptr<const rod::RodModel> model_ptr;
   const rod::RodModel& model;
   SolverOptions options;
@@ -53,12 +53,16 @@ struct Simulator::Impl final : WProblem {
   sundials::Vector yp;       // Method::ida: y' = q_dot
   sundials::IDAMem ida;      // Method::ida
   Eigen::LLT<Eigen::MatrixXd> H_llt;
-  // Method::rosenbrock_w: the integrator, its state [q; q_dot] (both models) and W = [[0, I], [W21, W22]]:
-  // second order the Jacobian's blocks, first order (the index-1 form, see factor()) W21 = -K, W22 = -(D - dF_drag/dq_dot).
-  RosenbrockW rw;
+  // Method::rosenbrock_w and rodas: the integrator, its state [q; q_dot] (both models) and W = [[0, I], [W21, W22]]:
+  // second order the Jacobian's blocks, first order (the index-1 form, see factor()) W21 = -dF/dq (~ -K for the
+  // W-method), W22 = -(D - dF_drag/dq_dot).
+  Rosenbrock rw;
   Eigen::VectorXd rw_y, rw_atol;
   Eigen::MatrixXd W21, W22, S_work;
   Eigen::PartialPivLU<Eigen::MatrixXd> S_lu;
+  Eigen::VectorXd fd_q, fd_r0, fd_r1, fd_y;  // rodas: dF/dq by differences; fd_r0 = F at fd_y = [q; q_dot]
+  bool fd_r0_valid = false;                  // fd_r0 not yet taken by rhs()
+  long fd_evals = 0;                         // rodas: residuals evaluated for dF/dq, fd_r0 not included
   double w_c = 0.0;
   std::string last_cvode_error;
   bool fresh_step_size = true;  // the next reinit() lets the integrator choose its first step anew
@@ -69,8 +73,10 @@ struct Simulator::Impl final : WProblem {
         q(Eigen::VectorXd::Zero(n)), q_dot(Eigen::VectorXd::Zero(n)),
         tension(Eigen::VectorXd::Zero(model.n_tendons())), force(n), q_ddot(n), f_work(n),
         qw(Eigen::VectorXd::Zero(n)), qdw(Eigen::VectorXd::Zero(n)), zw(n), drag_work(n), dF_dv(n, n), jac_work(n, n),
-        H_llt(n), rw(2 * n), rw_y(2 * n), rw_atol(2 * n), W21(n, n), W22(n, n),
-        S_work(n, n), S_lu(n) {}
+        H_llt(n), rw(2 * n, o.method == Method::rodas ? rodaspr2() : ros34pw2()), rw_y(2 * n), rw_atol(2 * n), W21(n, n), W22(n, n),
+        S_work(n, n), S_lu(n), fd_q(n), fd_r0(n), fd_r1(n), fd_y(2 * n) {}
+
+  bool rosenbrock() const { return options.method == Method::rosenbrock_w || options.method == Method::rodas; }
 
   // y' = f(t, y); 0 ok, 1 recoverable (CVODE retries with a smaller step), -1 fatal.
   int rhs(const double* y_in, double* y_dot) {
@@ -157,13 +163,13 @@ struct Simulator::Impl final : WProblem {
   // The first-order model as a residual (eq. 3), what IDA and the first-order W-method evaluate: one pass of the
   // forces, no drag Newton.
   //   F(q, q_dot) = D q_dot - F_drag(q, q_dot) - tau(q) - F_gravity(q) - F_tip(q) + K q
-  // 0 ok, 1 recoverable (IDA retries with a smaller step).
-  int residual(const double* y_in, const double* yp_in, double* r_out) {
+  // 0 ok, 1 recoverable (IDA retries with a smaller step). With dF_dv: also dF_drag/dq_dot there.
+  int residual(const double* y_in, const double* yp_in, double* r_out, Eigen::MatrixXd* dF_dv_out = nullptr) {
     qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
     zw = Eigen::Map<const Eigen::VectorXd>(yp_in, n);
     rod::static_forces(model, qw, data);
     rod::tendon_forces(model, qw, tension, data.tau);
-    rod::drag_force(model, data, zw, drag_work, nullptr);
+    rod::drag_force(model, data, zw, drag_work, dF_dv_out);
     Eigen::Map<Eigen::VectorXd> r(r_out, n);
     r.noalias() = model.D * zw;
     r.noalias() += model.K * qw;
@@ -178,6 +184,30 @@ struct Simulator::Impl final : WProblem {
     rod::static_forces(model, qw, data);
     rod::drag_force(model, data, zw, drag_work, &dF_dv);
     return dF_dv.allFinite();
+  }
+
+  // The Jacobian at (q, q_dot) = (y_in, z_in): dF_dv = dF_drag/dq_dot analytic and W21 = -dF/dq, column j by
+  // the forward difference from q + delta_j e_j, delta_j = sqrt(eps) max(|q_j|, 1): the tendon, gravity, tip
+  // and drag terms beside K (RODASPR2 needs the Jacobian). n + 1 residuals; the unperturbed one is kept for the
+  // step's first stage (rhs()), so n are counted here.
+  bool residual_jacobian(const double* y_in, const double* z_in) {
+    fd_q = Eigen::Map<const Eigen::VectorXd>(y_in, n);
+    fd_evals += n;
+    fd_r0_valid = false;
+    if (residual(fd_q.data(), z_in, fd_r0.data(), &dF_dv) != 0 || !dF_dv.allFinite()) return false;
+    for (int j = 0; j < n; ++j) {
+      const double q_j = fd_q(j);
+      fd_q(j) += 1.4901161193847656e-8 * std::max(1.0, std::abs(q_j));
+      const double delta = fd_q(j) - q_j;  // the step as represented
+      const bool ok = residual(fd_q.data(), z_in, fd_r1.data()) == 0;
+      fd_q(j) = q_j;
+      if (!ok) return false;
+      W21.col(j) = (fd_r0 - fd_r1) / delta;
+    }
+    fd_y.head(n) = fd_q;
+    fd_y.tail(n) = Eigen::Map<const Eigen::VectorXd>(z_in, n);
+    fd_r0_valid = true;
+    return W21.allFinite();
   }
 
   // IDA's iteration matrix dF/dq + c_j dF/dq_dot from the dominant linear terms: K + c_j (D - dF_drag/dq_dot)
@@ -208,20 +238,30 @@ struct Simulator::Impl final : WProblem {
     }
   }
 
-  // WProblem (sim/rosenbrock_w.hpp). Second order: f(y) and the analytic Newton matrix; first order, index-1 form: [q_dot; -G(q, q_dot)] with G the residual of eq. 3 (0 on the
+  // RosenbrockProblem (sim/rosenbrock.hpp). Second order: f(y) and the analytic Newton matrix; first order, index-1 form: [q_dot; -G(q, q_dot)] with G the residual of eq. 3 (0 on the
   // solution), for the mass matrix diag(I, 0): q' = q_dot, 0 = -G.
   bool rhs(const Eigen::VectorXd& y_in, Eigen::VectorXd& f) override {
     if (options.dynamics == Dynamics::second_order) return rhs(y_in.data(), f.data()) == 0;
     f.head(n) = y_in.tail(n);
+    if (fd_r0_valid && y_in == fd_y) {
+      f.tail(n) = -fd_r0;  // evaluated by residual_jacobian at this state
+      fd_r0_valid = false;
+      return true;
+    }
     if (residual(y_in.data(), y_in.data() + n, f.data() + n) != 0) return false;
     f.tail(n) = -f.tail(n);
     return true;
   }
   bool set_w(const Eigen::VectorXd& y_in) override {
     if (options.dynamics == Dynamics::second_order) return linear_jacobian(y_in.data());
-    // first order, index-1 form: W21 = -dG/dq ~ -K, W22 = -dG/dq_dot = -(D - dF_drag/dq_dot) at (q, q_dot)
-    if (!residual_rate_jacobian(y_in.data(), y_in.data() + n)) return false;
-    W21 = -model.K;
+    // first order, index-1 form: W21 = -dF/dq (the W-method: ~ -K), W22 = -dF/dq_dot = -(D - dF_drag/dq_dot)
+    // at (q, q_dot)
+    if (options.method == Method::rodas) {
+      if (!residual_jacobian(y_in.data(), y_in.data() + n)) return false;
+    } else {
+      if (!residual_rate_jacobian(y_in.data(), y_in.data() + n)) return false;
+      W21 = -model.K;
+    }
     W22 = dF_dv - model.D;
     return true;
   }
@@ -372,7 +412,7 @@ struct Simulator::Impl final : WProblem {
     Eigen::Map<Eigen::VectorXd>(p, n) = q;
     if (options.dynamics == Dynamics::second_order) Eigen::Map<Eigen::VectorXd>(p + n, n) = q_dot;
     if (yp) Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(yp.get()), n) = q_dot;
-    if (options.method == Method::rosenbrock_w) rw_y << q, q_dot;
+    if (rosenbrock()) rw_y << q, q_dot;
   }
 
   void read_state() {
@@ -380,7 +420,7 @@ struct Simulator::Impl final : WProblem {
     q = Eigen::Map<const Eigen::VectorXd>(p, n);
     if (options.dynamics == Dynamics::second_order) q_dot = Eigen::Map<const Eigen::VectorXd>(p + n, n);
     if (yp) q_dot = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(yp.get()), n);
-    if (options.method == Method::rosenbrock_w) {
+    if (rosenbrock()) {
       q = rw_y.head(n);
       q_dot = rw_y.tail(n);
     }
@@ -390,10 +430,11 @@ struct Simulator::Impl final : WProblem {
     using sundials::check;
     SolverStats s;
     long nfe = 0, nfi = 0, nfeLS = 0, nje = 0, nst = 0, nsetups = 0;
-    if (options.method == Method::rosenbrock_w) {
-      const WStats& w = rw.stats();
+    if (rosenbrock()) {
+      const RosenbrockStats& w = rw.stats();
       nst = w.steps;
       nfi = w.rhs_evals;
+      nfeLS = fd_evals;
       nje = w.w_evals;
       nsetups = w.factorizations;
     } else if (options.method == Method::ida) {
@@ -430,10 +471,10 @@ struct Simulator::Impl final : WProblem {
   //        current input (a consistent start of the index-1 form).
   void reinit() {
     if (options.dynamics == Dynamics::first_order &&
-        (options.method == Method::ida || options.method == Method::rosenbrock_w))
+        (options.method == Method::ida || rosenbrock()))
       update_first_order_rate();
     write_state();
-    if (options.method == Method::rosenbrock_w) {
+    if (rosenbrock()) {
       if (fresh_step_size) rw.restart();
     } else if (options.method == Method::bdf || options.method == Method::ida) {
       const SolverStats c = counters();
@@ -463,13 +504,13 @@ struct Simulator::Impl final : WProblem {
     last_cvode_error.clear();
     int flag = 0;
     std::string solver_name;
-    if (options.method == Method::rosenbrock_w) {
+    if (rosenbrock()) {
       double tw = t;
       const std::string why = rw.integrate(*this, tw, rw_y, t_target, options.rel_tol, rw_atol, options.max_steps);
       t_reached = tw;
       if (!why.empty()) {
         flag = -1;
-        solver_name = "Rosenbrock-W: " + why;
+        solver_name = std::string(rw.tableau().name) + ": " + why;
       }
     } else if (options.method == Method::ida) {
       sundials::check(IDASetStopTime(ida.get(), t_target), "IDASetStopTime");
@@ -517,6 +558,7 @@ std::string to_string(Method method) {
     case Method::esdirk: return "esdirk";
     case Method::bdf: return "bdf";
     case Method::ida: return "ida";
+    case Method::rodas: return "rodas";
   }
   return "?";
 }
@@ -525,7 +567,8 @@ const std::map<std::string, Method>& method_names() {
   static const std::map<std::string, Method> names{{"bdf", Method::bdf},
                                                    {"esdirk", Method::esdirk},
                                                    {"rosenbrock_w", Method::rosenbrock_w},
-                                                   {"ida", Method::ida}};
+                                                   {"ida", Method::ida},
+                                                   {"rodas", Method::rodas}};
   return names;
 }
 
@@ -535,9 +578,9 @@ Simulator::Simulator(std::shared_ptr<const rod::RodModel> model, SolverOptions o
     throw std::invalid_argument("Simulator: tolerances must be > 0 (rel_tol = " + std::to_string(options.rel_tol) +
                                 ", abs_tol = " + std::to_string(options.abs_tol) +
                                 ", rate_abs_tol = " + std::to_string(options.rate_abs_tol) + ")");
-  if (options.method == Method::ida && options.dynamics != Dynamics::first_order)
-    throw std::invalid_argument("Simulator: method ida integrates the first-order model (eq. 3) only; dynamics = " +
-                                to_string(options.dynamics));
+  if ((options.method == Method::ida || options.method == Method::rodas) && options.dynamics != Dynamics::first_order)
+    throw std::invalid_argument("Simulator: method " + to_string(options.method) +
+                                " integrates the first-order model (eq. 3) only; dynamics = " + to_string(options.dynamics));
   if (options.dynamics == Dynamics::first_order) {
     // D q_dot - F_drag = f (eq. 3) has a unique q_dot only for D = B^T (int Upsilon dX) B positive definite,
     // Upsilon = eta diag(I, 3J, 3J, 3A, A, A): every section needs a shear viscosity eta > 0.

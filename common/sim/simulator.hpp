@@ -1,5 +1,5 @@
 #pragma once
-// Simulator: the PCS rod integrated in time by one of four methods (SolverOptions::method):
+// Simulator: the PCS rod integrated in time by one of five methods (SolverOptions::method):
 //   bdf           SUNDIALS CVODE, variable-order BDF (the default: validated to the known answers)
 //   ida           SUNDIALS IDA, variable-order BDF on the first-order model written as a residual (first order
 //                 only): F(q, q_dot) = D q_dot - F_drag(q, q_dot) - f(q) = 0 (eq. 3). IDA's Newton iteration
@@ -7,25 +7,29 @@
 //                 drag Newton that the explicit form y' = q_dot(q) runs inside every right-hand side
 //   esdirk        SUNDIALS ARKODE ARKStep, an L-stable stiffly accurate ESDIRK (one-step: ~8x fewer steps
 //                 under 100 Hz babbling, but ~16 right-hand sides per step for its Newton iterations)
-//   rosenbrock_w  ROS34PW2 (sim/rosenbrock_w.hpp): 4 evaluations per step and no Newton iteration, with the
+//   rosenbrock_w  ROS34PW2 (sim/rosenbrock.hpp): 4 evaluations per step and no Newton iteration, with the
 //                 analytic Newton matrix kept over each advance() (anew after a rejected step); the first-order
 //                 model as the index-1 DAE q' = z, 0 = -F(q, z) (F the residual of eq. 3, as for ida)
+//   rodas         RODASPR2 (sim/rosenbrock.hpp), first order only, on the same index-1 DAE: order 4, 6 evaluations
+//                 per step and no Newton iteration, with the Jacobian at every step (dF/dq_dot analytic, dF/dq by
+//                 n + 1 residuals of forward differences): under 100 Hz babbling about one step per interval
 // BDF, ESDIRK and IDA use Newton with a direct linear solver: the n x n Schur complement of the Newton matrix for
-// the second-order model (sim/block_linear_solver.hpp), dense LU otherwise; the W-method the same Schur complement.
+// the second-order model (sim/block_linear_solver.hpp), dense LU otherwise; the Rosenbrock methods the same Schur
+// complement.
 //
 //   second_order:  M(q) q_ddot + (C(q, q_dot) + D) q_dot + K q = tau(q) + F(q, q_dot)     (seed paper eq. 13)
 //                  state y = [q; q_dot] (2 n_q)
 //   first_order:   D q_dot - F_drag(q, q_dot) = tau(q) + F_gravity(q) + F_tip(q) - K q     (eq. 3: M, C dropped)
 //                  state y = q (n_q); q_dot solved at every right-hand side (sim/first_order.hpp), or, with
-//                  ida and rosenbrock_w, carried by the integrator beside q (consistent at every (re)start)
+//                  ida, rosenbrock_w and rodas, carried by the integrator beside q (consistent at every (re)start)
 //
 // Call order: construct -> [set_tensions] -> advance ... ; reset() at any time. Tensions are held constant
 // between set_tensions calls (zero-order hold); every advance() ends exactly on its target time (a stop time),
 // so an input change always falls on a step boundary.
-//   ESDIRK, W: one-step, so nothing but the right-hand side at the start of the next step depends on the old
-//           input: at an input change ARKStep is reset there (its step size kept); the W-method carries its
-//           step size and evaluates W anew at the start of every advance() (first order: from the q_dot
-//           solved at the new input).
+//   ESDIRK, W, RODAS: one-step, so nothing but the right-hand side at the start of the next step depends on
+//           the old input: at an input change ARKStep is reset there (its step size kept); the Rosenbrock
+//           methods carry their step size and evaluate W anew at the start of every advance() (first order: from
+//           the q_dot solved at the new input).
 //   BDF, IDA: its history spans the discontinuity: CVODE / IDA is re-initialized (order 1, a new step size)
 //           where the input actually changes or the state is set (unless reinit_on_input_change is false);
 //           IDA's q_dot is then solved anew from eq. 3 at the new input (a consistent start).
@@ -46,15 +50,15 @@ namespace softloop::sim {
 enum class Dynamics { second_order, first_order };
 std::string to_string(Dynamics dynamics);  // "second_order" | "first_order"
 
-enum class Method { rosenbrock_w, esdirk, bdf, ida };
-std::string to_string(Method method);  // "rosenbrock_w" | "esdirk" | "bdf" | "ida"
+enum class Method { rosenbrock_w, esdirk, bdf, ida, rodas };
+std::string to_string(Method method);  // "rosenbrock_w" | "esdirk" | "bdf" | "ida" | "rodas"
 const std::map<std::string, Method>& method_names();  // to_string's inverse (the --method values)
 
 struct SolverOptions {
   Dynamics dynamics = Dynamics::second_order;
   // bdf: CVODE (variable order 1-5); esdirk: ARKODE ARKStep, ESDIRK of order esdirk_order (3: ESDIRK324L2SA,
   // 4: ESDIRK436L2SA, 5: ESDIRK547L2SA2, all L-stable and stiffly accurate); rosenbrock_w: ROS34PW2; ida: IDA
-  // (variable order 1-5), first_order only.
+  // (variable order 1-5) and rodas: RODASPR2, first_order only.
   Method method = Method::bdf;
   int esdirk_order = 4;
   // Defaults: the authors' RelTol 1e-4, and a looser absolute tolerance on the strain rates, which the
@@ -63,9 +67,9 @@ struct SolverOptions {
   // solution, below the quadrature error, at 1.8x / 2.7x fewer steps than with rate_abs_tol = abs_tol.
   double rel_tol = 1e-4;       // relative tolerance
   double abs_tol = 1e-6;       // absolute tolerance of q [1/m, -]
-  double rate_abs_tol = -1.0;  // absolute tolerance of q_dot (second order; first order with rosenbrock_w)
+  double rate_abs_tol = -1.0;  // absolute tolerance of q_dot (second order; first order with rosenbrock_w, rodas)
                                // [1/(m s), 1/s]; < 0: 1e4 abs_tol
-  long max_steps = 200000; // steps (W: step attempts) allowed within one advance()
+  long max_steps = 200000; // steps (Rosenbrock: step attempts) allowed within one advance()
   // BDF, IDA: re-initialize when the tensions change (true), or let the error control absorb the jump (false).
   bool reinit_on_input_change = true;
   // Newton iteration matrix from the dominant linear terms (true), or CVODE's difference quotients (false):
@@ -90,8 +94,9 @@ struct StepResult {
 };
 
 struct SolverStats {
-  long steps = 0;      // internal steps (CVODE, ARKStep, IDA, the W-method)
-  long rhs_evals = 0;  // right-hand side evaluations (ida: residual evaluations), difference-quotient Jacobians' included
+  long steps = 0;      // internal steps (CVODE, ARKStep, IDA, the Rosenbrock methods)
+  long rhs_evals = 0;  // right-hand side evaluations (ida and the first-order Rosenbrock methods: residual
+                       // evaluations), difference-quotient Jacobians' included
   long jac_evals = 0;  // Jacobian evaluations
   long lin_setups = 0; // factorizations of the Newton matrix
 };
@@ -100,7 +105,7 @@ class Simulator {
  public:
   // Computes the unloaded equilibrium (zero tension, gravity + buoyancy) by statics and starts there.
   // Throws std::runtime_error if that equilibrium cannot be found or SUNDIALS cannot be set up, and
-  // std::invalid_argument for options it cannot take (tolerances <= 0, ida with the second-order model).
+  // std::invalid_argument for options it cannot take (tolerances <= 0, ida or rodas with the second-order model).
   Simulator(std::shared_ptr<const rod::RodModel> model, SolverOptions options = {});
   ~Simulator();
   Simulator(const Simulator&) = delete;

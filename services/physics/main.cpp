@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
       ->default_str("second");
   cli.add_option("--method", solver.method,
                  "integrator: bdf (CVODE), esdirk (ARKODE ESDIRK436), rosenbrock_w (ROS34PW2; the fastest for "
-                 "--dynamics first) or ida (IDA, --dynamics first only)")
+                 "--dynamics first on four sections), ida (IDA) or rodas (RODASPR2; the fastest for --dynamics first "
+                 "on one section); ida and rodas with --dynamics first only")
       ->transform(CLI::CheckedTransformer(sim::method_names()))
       ->default_str("bdf");
   cli.add_option("--rel-tol", rel_tol, "integrator relative tolerance (default: the simulator's)");

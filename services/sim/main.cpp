@@ -1,6 +1,7 @@
 // softloop-sim: offline PCS simulation of a rod model (library: common/sim/offline.hpp).
 //   softloop-sim --model M.pbtxt [--inputs tensions.csv] [--step "T0,T1,T2@t0"] [--duration S] [--dt-out S]
-//                [--dynamics second|first] [--method bdf|esdirk|rosenbrock_w|ida] [--initial rest|straight|FILE] [--rates]
+//                [--dynamics second|first] [--method bdf|esdirk|rosenbrock_w|ida|rodas] [--initial rest|straight|FILE]
+//                [--rates]
 //                [--statics --tensions T0,T1,...] [--rel-tol R] [--abs-tol A] [--rate-abs-tol A] --out traj.csv
 // The last line on stdout is a one-line JSON summary; errors go to stderr with a non-zero exit.
 #include "app/logging.hpp"
@@ -28,8 +29,9 @@ int main(int argc, char** argv) {
       ->transform(CLI::CheckedTransformer(std::map<std::string, sim::Dynamics>{
           {"second", sim::Dynamics::second_order}, {"first", sim::Dynamics::first_order}}));
   cli.add_option("--method", o.method,
-                 "integrator: bdf (CVODE, the default), esdirk (ARKODE ESDIRK436), rosenbrock_w (ROS34PW2) or ida "
-                 "(IDA on the first-order model's residual; --dynamics first)")
+                 "integrator: bdf (CVODE, the default), esdirk (ARKODE ESDIRK436), rosenbrock_w (ROS34PW2), ida "
+                 "(IDA on the first-order model's residual) or rodas (RODASPR2 on the same); ida and rodas with "
+                 "--dynamics first only")
       ->transform(CLI::CheckedTransformer(sim::method_names()));
   cli.add_option("--initial", o.initial,
                  "initial state: rest (unloaded equilibrium, default), straight (xi = xi*, at rest), or a CSV "

@@ -10,7 +10,7 @@ mkdir -p "$out"
 status=0
 for t in sim_statics_test sim_frequency_test sim_first_second_test sim_energy_test sim_integration_test; do
   filter='*'
-  [ $t = sim_integration_test ] && filter='Quadrature.*:ArmsModelsMethods/Integration.*:ArmsFirstOrderIda/Integration.*'
+  [ $t = sim_integration_test ] && filter='Quadrature.*:ArmsModelsMethods/Integration.*:ArmsFirstOrderOnly/Integration.*'
   "$build/bin/$t" --gtest_filter="$filter" --gtest_output="json:$out/$t.json" >"$out/$t.log" 2>&1 || {
     echo "physics: $t failed (log $out/$t.log)"; tail -n 20 "$out/$t.log"; status=1; }
 done

@@ -148,7 +148,8 @@ double residual_cost_us(const std::shared_ptr<const rod::RodModel>& m) {
   });
 }
 
-// Args: (method: 0 ROS34PW2 W-method, 1 CVODE BDF, 2 ARKODE ESDIRK, 3 IDA (first order); variant). Variant 0:
+// Args: (method: 0 ROS34PW2 W-method, 1 CVODE BDF, 2 ARKODE ESDIRK, 3 IDA, 4 RODASPR2 (3, 4: first order);
+// variant). Variant 0:
 // the default tolerances (rel 1e-4, abs 1e-6, rates 1e-2); BDF variant 1: without re-initialization at input
 // changes; ESDIRK variants 3, 5: the ESDIRK of that order; other variants v >= 2: every tolerance v / 10 times the
 // default (3: 0.3 times, rel 3e-5; 30: rel 3e-4, abs 3e-6, rates 3e-2; 100: 10x looser; 300: 30x looser).
@@ -159,6 +160,7 @@ void babbling(benchmark::State& state, const std::string& name, sim::Dynamics dy
   options.method = state.range(0) == 1   ? sim::Method::bdf
                    : state.range(0) == 2 ? sim::Method::esdirk
                    : state.range(0) == 3 ? sim::Method::ida
+                   : state.range(0) == 4 ? sim::Method::rodas
                                          : sim::Method::rosenbrock_w;
   if (options.method == sim::Method::bdf && state.range(1) == 1) options.reinit_on_input_change = false;
   const bool esdirk_order = options.method == sim::Method::esdirk && (state.range(1) == 3 || state.range(1) == 5);
@@ -207,9 +209,9 @@ void BM_Babbling_4section_first(benchmark::State& s) { babbling(s, "octopus-4sec
 // second order: also ESDIRK 30x looser and BDF at 0.3 times (rel 3e-5) (the cheapest settings within 10 um found for the arms);
 // first order: also IDA, and the W-method 10x looser
 BENCHMARK(BM_Babbling_1section_second) SOFTLOOP_BABBLING_ARGS->Args({2, 300});
-BENCHMARK(BM_Babbling_1section_first) SOFTLOOP_BABBLING_ARGS->Args({3, 0})->Args({3, 100})->Args({0, 100});
+BENCHMARK(BM_Babbling_1section_first) SOFTLOOP_BABBLING_ARGS->Args({3, 0})->Args({3, 100})->Args({0, 100})->Args({4, 0})->Args({4, 100})->Args({4, 1000})->Args({4, 3000});
 BENCHMARK(BM_Babbling_4section_second) SOFTLOOP_BABBLING_ARGS->Args({1, 3});
-BENCHMARK(BM_Babbling_4section_first) SOFTLOOP_BABBLING_ARGS->Args({3, 0})->Args({3, 30});
+BENCHMARK(BM_Babbling_4section_first) SOFTLOOP_BABBLING_ARGS->Args({3, 0})->Args({3, 30})->Args({4, 0})->Args({4, 30})->Args({4, 100})->Args({4, 300});
 
 // One second-order right-hand side's terms: kinematics, M, C q_dot, forces, tendons (the LLT solve excluded).
 void rhs_terms(benchmark::State& state, const std::string& name) {

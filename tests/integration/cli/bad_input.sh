@@ -5,8 +5,8 @@
 #                  (only commands.csv.partial), and refuses a --commands-csv that names its --robot-model
 #   strain_flag    softloop-physics started outside the model's strain domain logs it and counts the states
 #                  in its report (states_outside_domain); the config with tension_max 50 is refused on load
-#   method         softloop-physics --method: the first-order model under the W-method runs and says so; ida with
-#                  the second-order model is refused naming both
+#   method         softloop-physics --method: the first-order model under the W-method runs and says so; ida or
+#                  rodas with the second-order model is refused naming both
 set -u
 bin=$1 src=$2 case=$3
 dir=$(mktemp -d "/tmp/softloop-bad-input-$case-XXXXXX")
@@ -59,10 +59,12 @@ case $case in
     grep -q "first order, rosenbrock_w" "$dir/physics.log" || fail "the log does not name the model and method"
     rows=$(($(wc -l <"$dir/states.csv") - 1))
     [ "$rows" -eq 50 ] || fail "$rows states for 0.5 s at 100 Hz"
-    "$bin/softloop-physics" --model "$model" --dynamics second --method ida --domain $domain --duration 0.1 \
-      >"$dir/ida.log" 2>&1 && fail "ida with the second-order model was accepted"
-    grep -q "method ida integrates the first-order model (eq. 3) only; dynamics = second_order" "$dir/ida.log" \
-      || fail "the refusal does not name the method and the dynamics: $(cat "$dir/ida.log")"
+    for method in ida rodas; do
+      "$bin/softloop-physics" --model "$model" --dynamics second --method $method --domain $domain --duration 0.1 \
+        >"$dir/$method.log" 2>&1 && fail "$method with the second-order model was accepted"
+      grep -q "method $method integrates the first-order model (eq. 3) only; dynamics = second_order" "$dir/$method.log" \
+        || fail "the refusal does not name the method and the dynamics: $(cat "$dir/$method.log")"
+    done
     ;;
   *) fail "unknown case" ;;
 esac

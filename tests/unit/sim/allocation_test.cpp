@@ -57,10 +57,11 @@ INSTANTIATE_TEST_SUITE_P(
                        ::testing::Values(Dynamics::second_order, Dynamics::first_order),
                        ::testing::Values(Method::bdf, Method::esdirk, Method::rosenbrock_w)),
     case_name);
-// IDA integrates the first-order model only
-INSTANTIATE_TEST_SUITE_P(ArmsFirstOrderIda, AdvanceAllocation,
+// IDA and RODASPR2 integrate the first-order model only
+INSTANTIATE_TEST_SUITE_P(ArmsFirstOrderOnly, AdvanceAllocation,
                          ::testing::Combine(::testing::Values("octopus-1section.pbtxt", "octopus-4section-tapered.pbtxt"),
-                                            ::testing::Values(Dynamics::first_order), ::testing::Values(Method::ida)),
+                                            ::testing::Values(Dynamics::first_order),
+                                            ::testing::Values(Method::ida, Method::rodas)),
                          case_name);
 
 TEST(AdvanceAllocation, TheCounterSeesAllocations) {

@@ -59,6 +59,7 @@ struct Case {
   double max_error;          // [m]
   double max_steps_per_s;    // integrator steps per simulated second
   double max_rhs_per_s;      // right-hand sides per simulated second
+  double looser = 1.0;       // every tolerance this many times the default
 };
 
 class Integration : public ::testing::TestWithParam<Case> {};
@@ -68,7 +69,9 @@ TEST_P(Integration, TipWithinTenMicronsOfTheTightSolutionWithinTheWorkBudget) {
   const std::vector<Eigen::VectorXd> inputs = babbling(*m, 7);
   Simulator tight(m, {.dynamics = GetParam().dynamics, .method = Method::bdf, .rel_tol = 1e-9, .abs_tol = 1e-11,
                       .rate_abs_tol = 1e-11, .max_steps = 10000000});
-  Simulator fast(m, {.dynamics = GetParam().dynamics, .method = GetParam().method});
+  const SolverOptions defaults;
+  Simulator fast(m, {.dynamics = GetParam().dynamics, .method = GetParam().method,
+                     .rel_tol = GetParam().looser * defaults.rel_tol, .abs_tol = GetParam().looser * defaults.abs_tol});
   const std::vector<Eigen::Vector3d> reference = tips(tight, inputs), got = tips(fast, inputs);
   double err = 0.0, motion = 0.0;
   for (std::size_t k = 0; k < reference.size(); ++k) {
@@ -96,7 +99,8 @@ constexpr const char* k4 = "octopus-4section-tapered.pbtxt";
 constexpr Dynamics k2nd = Dynamics::second_order, k1st = Dynamics::first_order;
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {
   return std::string(info.param.config[8] == '1' ? "OneSection" : "FourSections") +
-         (info.param.dynamics == Dynamics::second_order ? "Second" : "First") + "_" + to_string(info.param.method);
+         (info.param.dynamics == Dynamics::second_order ? "Second" : "First") + "_" + to_string(info.param.method) +
+         (info.param.looser == 1.0 ? "" : "_" + std::to_string(static_cast<int>(info.param.looser)) + "xLooser");
 }
 INSTANTIATE_TEST_SUITE_P(ArmsModelsMethods, Integration,
                          // max_error: 3x the README's measured error of each case (deterministic)
@@ -113,10 +117,14 @@ INSTANTIATE_TEST_SUITE_P(ArmsModelsMethods, Integration,
                                            Case{k4, k2nd, Method::rosenbrock_w, 3 * 36e-6, 1000, 4500},
                                            Case{k4, k1st, Method::rosenbrock_w, 3 * 6.8e-6, 1000, 4500}),
                          case_name);
-// IDA integrates the first-order model only
-INSTANTIATE_TEST_SUITE_P(ArmsFirstOrderIda, Integration,
+// IDA and RODASPR2 integrate the first-order model only; RODASPR2 also 100x looser, where it takes about one step
+// per 10 ms input interval
+INSTANTIATE_TEST_SUITE_P(ArmsFirstOrderOnly, Integration,
                          ::testing::Values(Case{k1, k1st, Method::ida, 3 * 0.81e-6, 2500, 3500},
-                                           Case{k4, k1st, Method::ida, 3 * 1.3e-6, 2500, 3000}),
+                                           Case{k4, k1st, Method::ida, 3 * 1.3e-6, 2500, 3000},
+                                           Case{k1, k1st, Method::rodas, 3 * 0.15e-6, 500, 6000},
+                                           Case{k4, k1st, Method::rodas, 3 * 0.20e-6, 500, 14000},
+                                           Case{k1, k1st, Method::rodas, 3 * 1.6e-6, 150, 1700, 100}),
                          case_name);
 
 // The quadrature claims of the README and the shipped configs: Gauss-Legendre points per piece against a

@@ -78,18 +78,25 @@ TEST(Simulator, FirstOrderResidualVanishesAtTheRightHandSidesRate) {
   EXPECT_THROW(sim.first_order_residual(Eigen::VectorXd::Zero(n + 1), rate, r), std::invalid_argument);
 }
 
-TEST(Simulator, IdaTakesTheFirstOrderModelOnly) {
-  EXPECT_THROW(Simulator(one_section(), {.dynamics = Dynamics::second_order, .method = Method::ida}),
-               std::invalid_argument);
-  Simulator sim(one_section(), {.dynamics = Dynamics::first_order, .method = Method::ida});
-  Eigen::VectorXd T(3);
-  T << 1.0, 0.0, 0.0;
-  sim.set_tensions(T);
-  ASSERT_TRUE(sim.advance(0.05).ok());
-  // the rate IDA carries is the model's rate at the state it reached (to its tolerance)
-  Eigen::VectorXd rate;
-  ASSERT_TRUE(sim.right_hand_side(sim.q(), rate));
-  EXPECT_LT((sim.q_dot() - rate).cwiseAbs().maxCoeff(), 1e-2 * rate.cwiseAbs().maxCoeff());
+TEST(Simulator, IdaAndRodasTakeTheFirstOrderModelOnly) {
+  for (Method method : {Method::ida, Method::rodas}) {
+    try {
+      Simulator(one_section(), {.dynamics = Dynamics::second_order, .method = method});
+      ADD_FAILURE() << to_string(method) << " took the second-order model";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("method " + to_string(method)), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("second_order"), std::string::npos) << e.what();
+    }
+    Simulator sim(one_section(), {.dynamics = Dynamics::first_order, .method = method});
+    Eigen::VectorXd T(3);
+    T << 1.0, 0.0, 0.0;
+    sim.set_tensions(T);
+    ASSERT_TRUE(sim.advance(0.05).ok()) << to_string(method);
+    // the rate the integrator carries is the model's rate at the state it reached (to its tolerance)
+    Eigen::VectorXd rate;
+    ASSERT_TRUE(sim.right_hand_side(sim.q(), rate));
+    EXPECT_LT((sim.q_dot() - rate).cwiseAbs().maxCoeff(), 1e-2 * rate.cwiseAbs().maxCoeff()) << to_string(method);
+  }
 }
 
 TEST(Simulator, SecondOrderStepSettlesOnTheStaticEquilibrium) {
@@ -138,11 +145,12 @@ TEST(Simulator, ReportsAFailureAndRecoversByReset) {
   EXPECT_TRUE(sim.advance(0.001).ok());
 }
 
-// The same for the first-order model under every method (IDA and the W-method carry q_dot in the integrator): a
+// The same for the first-order model under every method (IDA and the Rosenbrock methods carry q_dot in the
+// integrator): a
 // step budget too small for 1 s of a pull on T0 is reported as a failure naming the integrator, the simulator refuses
 // to go on, and reset() clears it.
 TEST(Simulator, FirstOrderFailuresAreReportedUnderEveryMethod) {
-  for (Method method : {Method::bdf, Method::esdirk, Method::rosenbrock_w, Method::ida}) {
+  for (Method method : {Method::bdf, Method::esdirk, Method::rosenbrock_w, Method::ida, Method::rodas}) {
     Simulator sim(one_section(), {.dynamics = Dynamics::first_order, .method = method, .max_steps = 2});
     Eigen::VectorXd T(3);
     T << 3.0, 0.0, 0.0;
@@ -151,7 +159,7 @@ TEST(Simulator, FirstOrderFailuresAreReportedUnderEveryMethod) {
     EXPECT_FALSE(r.ok()) << to_string(method);
     EXPECT_EQ(r.status, StepStatus::solver_failure) << to_string(method);
     const std::string name = method == Method::bdf ? "CVODE" : method == Method::esdirk ? "ARKStep"
-                             : method == Method::ida ? "IDA" : "Rosenbrock-W";
+                             : method == Method::ida ? "IDA" : method == Method::rodas ? "RODASPR2" : "ROS34PW2";
     EXPECT_NE(r.message.find(name), std::string::npos) << r.message;
     EXPECT_TRUE(sim.failed()) << to_string(method);
     EXPECT_FALSE(sim.advance(0.01).ok()) << to_string(method);  // refused until reset

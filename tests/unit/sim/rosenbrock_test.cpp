@@ -1,0 +1,157 @@
+// The Rosenbrock integrator's two tableaus against known answers: their structure (consistent, stiffly accurate)
+// and their orders of convergence on an ODE and on a semi-explicit index-1 DAE with exact solutions.
+#include "sim/rosenbrock.hpp"
+
+#include <Eigen/LU>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace softloop::sim {
+namespace {
+
+// y' = -y^2, y(0) = 1: y = 1 / (1 + t). W = the Jacobian -2y at the step's start.
+class Riccati final : public RosenbrockProblem {
+ public:
+  bool rhs(const Eigen::VectorXd& y, Eigen::VectorXd& f) override {
+    f(0) = -y(0) * y(0);
+    return true;
+  }
+  bool set_w(const Eigen::VectorXd& y) override {
+    w_ = -2.0 * y(0);
+    return true;
+  }
+  bool factor(double c) override {
+    d_ = 1.0 - c * w_;
+    return d_ != 0.0;
+  }
+  bool solve(Eigen::VectorXd& b) override {
+    b(0) /= d_;
+    return true;
+  }
+  void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) override { out(0) = w_ * v(0); }
+  static Eigen::VectorXd exact(double t) { return Eigen::VectorXd::Constant(1, 1.0 / (1.0 + t)); }
+
+ private:
+  double w_ = 0.0, d_ = 1.0;
+};
+
+// The index-1 DAE q' = z, 0 = -(z + q^3) (mass matrix diag(1, 0)), q(0) = 1: q = 1 / sqrt(1 + 2t), z = -q^3.
+// W = [[0, 1], [-3 q^2, -1]], the Jacobian of f = [z; -(z + q^3)].
+class IndexOne final : public RosenbrockProblem {
+ public:
+  bool rhs(const Eigen::VectorXd& y, Eigen::VectorXd& f) override {
+    f << y(1), -(y(1) + y(0) * y(0) * y(0));
+    return true;
+  }
+  bool set_w(const Eigen::VectorXd& y) override {
+    W_ << 0.0, 1.0, -3.0 * y(0) * y(0), -1.0;
+    return true;
+  }
+  bool factor(double c) override {
+    Eigen::Matrix2d A = -c * W_;
+    A(0, 0) += 1.0;  // M - c W, M = diag(1, 0)
+    lu_.compute(A);
+    return std::abs(A.determinant()) > 0.0;
+  }
+  bool solve(Eigen::VectorXd& b) override {
+    b = lu_.solve(Eigen::Vector2d(b));
+    return true;
+  }
+  void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) override { out = W_ * v; }
+  static Eigen::VectorXd exact(double t) {
+    const double q = 1.0 / std::sqrt(1.0 + 2.0 * t);
+    return Eigen::Vector2d(q, -q * q * q);
+  }
+
+ private:
+  Eigen::Matrix2d W_;
+  Eigen::PartialPivLU<Eigen::Matrix2d> lu_;
+};
+
+// The largest error at t = 1 after n calls of length 1 / n with a tolerance that accepts every step: from the
+// second call on, each call is one step of h = 1 / n (the proposal carried over is at least the call's length;
+// the first call climbs from 1e-4).
+template <typename Problem>
+double error_at_one(const RosenbrockTableau& tableau, int n, long* steps = nullptr) {
+  Problem p;
+  Eigen::VectorXd y = Problem::exact(0.0);
+  Rosenbrock integrator(static_cast<int>(y.size()), tableau);
+  const Eigen::VectorXd atol = Eigen::VectorXd::Constant(y.size(), 1e10);
+  double t = 0.0;
+  for (int k = 1; k <= n; ++k) {
+    const std::string why = integrator.integrate(p, t, y, static_cast<double>(k) / n, 1e10, atol, 1000);
+    EXPECT_EQ(why, "");
+    EXPECT_DOUBLE_EQ(t, static_cast<double>(k) / n);
+  }
+  if (steps) *steps = integrator.stats().steps;
+  return (y - Problem::exact(1.0)).cwiseAbs().maxCoeff();
+}
+
+// The observed orders log2(e(h) / e(h / 2)) at h = 1/20 ... 1/160 (errors 1e-5 ... 1e-11).
+template <typename Problem>
+std::vector<double> observed_orders(const RosenbrockTableau& tableau) {
+  std::vector<double> orders;
+  double previous = error_at_one<Problem>(tableau, 20);
+  for (int n = 40; n <= 160; n *= 2) {
+    const double e = error_at_one<Problem>(tableau, n);
+    orders.push_back(std::log2(previous / e));
+
+    previous = e;
+  }
+  return orders;
+}
+
+TEST(Rosenbrock, TableausAreConsistentAndStifflyAccurate) {
+  for (const RosenbrockTableau* t : {&ros34pw2(), &rodaspr2()}) {
+    const int s = t->stages;
+    double sum_b = 0.0, sum_bhat = 0.0;
+    for (int i = 0; i < s; ++i) {
+      sum_b += t->b[i];
+      sum_bhat += t->b_hat[i];
+    }
+    EXPECT_NEAR(sum_b, 1.0, 1e-14) << t->name;
+    EXPECT_NEAR(sum_bhat, 1.0, 1e-14) << t->name;
+    // stiffly accurate: y_{n+1} is the last stage's argument plus its increment, b_j = alpha_sj + gamma_sj
+    for (int j = 0; j < s - 1; ++j) EXPECT_NEAR(t->b[j], t->alpha[s - 1][j] + t->gamma_off[s - 1][j], 1e-14) << t->name;
+    EXPECT_EQ(t->b[s - 1], t->gamma) << t->name;
+  }
+  // RODASPR2 in the RODAS way: the embedded solution is the last stage's argument, which is the fifth's with
+  // its increment
+  const RosenbrockTableau& r = rodaspr2();
+  for (int j = 0; j < 5; ++j) {
+    EXPECT_NEAR(r.b_hat[j], r.alpha[5][j], 1e-14);
+    if (j < 4) {
+      EXPECT_NEAR(r.alpha[5][j], r.alpha[4][j] + r.gamma_off[4][j], 1e-14);
+    }
+  }
+  EXPECT_EQ(r.alpha[5][4], r.gamma);
+  EXPECT_EQ(r.b_hat[5], 0.0);
+}
+
+TEST(Rosenbrock, FromTheSecondCallEachCallIsOneStep) {
+  long steps = 0;
+  error_at_one<Riccati>(rodaspr2(), 40, &steps);
+  // the first call: 1e-4, 4e-4, 1.6e-3, 6.4e-3, then the remainder of 0.025
+  EXPECT_EQ(steps, 39 + 5);
+}
+
+// The observed order approaches p as h falls: within 0.15 of it at the finest pair, within 0.5 at every pair.
+void expect_order(const std::vector<double>& orders, double p, const char* what) {
+  for (double o : orders) EXPECT_NEAR(o, p, 0.5) << what;
+  EXPECT_NEAR(orders.back(), p, 0.15) << what;
+}
+
+TEST(Rosenbrock, Ros34pw2IsOfOrderThreeOnAnOdeAndAnIndexOneDae) {
+  expect_order(observed_orders<Riccati>(ros34pw2()), 3.0, "ODE");
+  expect_order(observed_orders<IndexOne>(ros34pw2()), 3.0, "index-1 DAE");
+}
+
+TEST(Rosenbrock, Rodaspr2IsOfOrderFourOnAnOdeAndAnIndexOneDae) {
+  expect_order(observed_orders<Riccati>(rodaspr2()), 4.0, "ODE");
+  expect_order(observed_orders<IndexOne>(rodaspr2()), 4.0, "index-1 DAE");
+}
+
+}  // namespace
+}  // namespace softloop::sim
