@@ -207,11 +207,11 @@ void BM_Babbling_4section_second(benchmark::State& s) { babbling(s, "octopus-4se
 void BM_Babbling_4section_first(benchmark::State& s) { babbling(s, "octopus-4section-tapered.pbtxt", sim::Dynamics::first_order); }
 #define SOFTLOOP_BABBLING_ARGS ->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 30})->Args({0, 0})->Args({0, 30})->Unit(benchmark::kMillisecond)->Iterations(3)
 // second order: also ESDIRK 30x looser and BDF at 0.3 times (rel 3e-5) (the cheapest settings within 10 um found for the arms);
-// first order: also IDA, and the W-method 10x looser
+// first order: also IDA, the W-method 10x looser, and RODASPR2 (1 section up to 300x looser: one step per interval)
 BENCHMARK(BM_Babbling_1section_second) SOFTLOOP_BABBLING_ARGS->Args({2, 300});
 BENCHMARK(BM_Babbling_1section_first) SOFTLOOP_BABBLING_ARGS->Args({3, 0})->Args({3, 100})->Args({0, 100})->Args({4, 0})->Args({4, 100})->Args({4, 1000})->Args({4, 3000});
 BENCHMARK(BM_Babbling_4section_second) SOFTLOOP_BABBLING_ARGS->Args({1, 3});
-BENCHMARK(BM_Babbling_4section_first) SOFTLOOP_BABBLING_ARGS->Args({3, 0})->Args({3, 30})->Args({4, 0})->Args({4, 30})->Args({4, 100})->Args({4, 300});
+BENCHMARK(BM_Babbling_4section_first) SOFTLOOP_BABBLING_ARGS->Args({3, 0})->Args({3, 30})->Args({4, 0})->Args({4, 100});
 
 // One second-order right-hand side's terms: kinematics, M, C q_dot, forces, tendons (the LLT solve excluded).
 void rhs_terms(benchmark::State& state, const std::string& name) {
