@@ -5,8 +5,8 @@
 #                  (only commands.csv.partial), and refuses a --commands-csv that names its --robot-model
 #   strain_flag    softloop-physics started outside the model's strain domain logs it and counts the states
 #                  in its report (states_outside_domain); the config with tension_max 50 is refused on load
-#   method         softloop-physics --method: the first-order model under the W-method runs and says so; ida or
-#                  rodas with the second-order model is refused naming both
+#   method         softloop-physics --method: the first-order model under the W-method and RODASPR2 runs and says
+#                  so; ida or rodas with the second-order model is refused naming both
 set -u
 bin=$1 src=$2 case=$3
 dir=$(mktemp -d "/tmp/softloop-bad-input-$case-XXXXXX")
@@ -54,11 +54,13 @@ case $case in
       || fail "the refusal does not name file, field and value: $(cat "$dir/fifty.log")"
     ;;
   method)
-    "$bin/softloop-physics" --model "$model" --dynamics first --method rosenbrock_w --domain $domain --duration 0.5 \
-      --out "$dir/states.csv" >"$dir/physics.log" 2>&1 || fail "softloop-physics exited $?"
-    grep -q "first order, rosenbrock_w" "$dir/physics.log" || fail "the log does not name the model and method"
-    rows=$(($(wc -l <"$dir/states.csv") - 1))
-    [ "$rows" -eq 50 ] || fail "$rows states for 0.5 s at 100 Hz"
+    for method in rosenbrock_w rodas; do
+      "$bin/softloop-physics" --model "$model" --dynamics first --method $method --domain $domain --duration 0.5 \
+        --out "$dir/states-$method.csv" >"$dir/physics-$method.log" 2>&1 || fail "softloop-physics exited $?"
+      grep -q "first order, $method" "$dir/physics-$method.log" || fail "the log does not name the model and $method"
+      rows=$(($(wc -l <"$dir/states-$method.csv") - 1))
+      [ "$rows" -eq 50 ] || fail "$rows states for 0.5 s at 100 Hz under $method"
+    done
     for method in ida rodas; do
       "$bin/softloop-physics" --model "$model" --dynamics second --method $method --domain $domain --duration 0.1 \
         >"$dir/$method.log" 2>&1 && fail "$method with the second-order model was accepted"
