@@ -35,7 +35,7 @@ struct Simulator::Impl final : RosenbrockProblem {
   Eigen::LLT<Eigen::MatrixXd> M_llt;
   Eigen::VectorXd q, q_dot, tension, equilibrium, force, q_ddot, f_work;
   Eigen::VectorXd qw, qdw;  // right-hand side work: the trial state (qdw: first-order warm start)
-  Eigen::VectorXd zw;       // the rate of the first-order model's index-1 form (IDA, W-method) at a trial state
+  Eigen::VectorXd zw;       // the rate of the first-order model's index-1 form (IDA, Rosenbrock) at a trial state
   Eigen::VectorXd drag_work;
   Eigen::MatrixXd dF_dv, jac_work;  // (n x n) Jacobian work
   double t = 0.0;
@@ -160,8 +160,8 @@ struct Simulator::Impl final : RosenbrockProblem {
     return 0;
   }
 
-  // The first-order model as a residual (eq. 3), what IDA and the first-order W-method evaluate: one pass of the
-  // forces, no drag Newton.
+  // The first-order model as a residual (eq. 3), what IDA and the first-order Rosenbrock methods evaluate: one pass
+  // of the forces, no drag Newton.
   //   F(q, q_dot) = D q_dot - F_drag(q, q_dot) - tau(q) - F_gravity(q) - F_tip(q) + K q
   // 0 ok, 1 recoverable (IDA retries with a smaller step). With dF_dv: also dF_drag/dq_dot there.
   int residual(const double* y_in, const double* yp_in, double* r_out, Eigen::MatrixXd* dF_dv_out = nullptr) {
@@ -238,8 +238,9 @@ struct Simulator::Impl final : RosenbrockProblem {
     }
   }
 
-  // RosenbrockProblem (sim/rosenbrock.hpp). Second order: f(y) and the analytic Newton matrix; first order, index-1 form: [q_dot; -G(q, q_dot)] with G the residual of eq. 3 (0 on the
-  // solution), for the mass matrix diag(I, 0): q' = q_dot, 0 = -G.
+  // RosenbrockProblem (sim/rosenbrock.hpp). Second order: f(y) and the analytic Newton matrix; first order, index-1
+  // form: [q_dot; -G(q, q_dot)] with G the residual of eq. 3 (0 on the solution), for the mass matrix diag(I, 0):
+  // q' = q_dot, 0 = -G.
   bool rhs(const Eigen::VectorXd& y_in, Eigen::VectorXd& f) override {
     if (options.dynamics == Dynamics::second_order) return rhs(y_in.data(), f.data()) == 0;
     f.head(n) = y_in.tail(n);
@@ -467,8 +468,8 @@ struct Simulator::Impl final : RosenbrockProblem {
   //   BDF: CVodeReInit (its counters restart: added to the totals first).
   //   ESDIRK: ARKStepReset (counters, step size and Newton matrix kept; the first stage's f(t, y) is recomputed
   //           with the current input).
-  //   IDA: IDAReInit (counters restart as CVODE's); IDA and the first-order W-method from q_dot solved at the
-  //        current input (a consistent start of the index-1 form).
+  //   IDA: IDAReInit (counters restart as CVODE's). IDA and the first-order Rosenbrock methods start from q_dot
+  //        solved at the current input (a consistent start of the index-1 form).
   void reinit() {
     if (options.dynamics == Dynamics::first_order &&
         (options.method == Method::ida || rosenbrock()))
@@ -535,7 +536,7 @@ struct Simulator::Impl final : RosenbrockProblem {
     }
     t = t_target;
     read_state();
-    // the explicit first-order form solves q_dot here; IDA and the W-method carry it (consistent to tolerance)
+    // the explicit first-order form solves q_dot here; IDA and the Rosenbrock methods carry it (consistent to tolerance)
     if (options.dynamics == Dynamics::first_order && (options.method == Method::bdf || options.method == Method::esdirk))
       update_first_order_rate();
     if (!q.allFinite() || !q_dot.allFinite()) {
