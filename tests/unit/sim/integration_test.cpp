@@ -98,9 +98,15 @@ constexpr const char* k1 = "octopus-1section.pbtxt";
 constexpr const char* k4 = "octopus-4section-tapered.pbtxt";
 constexpr Dynamics k2nd = Dynamics::second_order, k1st = Dynamics::first_order;
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {
-  return std::string(info.param.config[8] == '1' ? "OneSection" : "FourSections") +
-         (info.param.dynamics == Dynamics::second_order ? "Second" : "First") + "_" + to_string(info.param.method) +
-         (info.param.looser == 1.0 ? "" : "_" + std::to_string(static_cast<int>(info.param.looser)) + "xLooser");
+  std::string name = std::string(info.param.config[8] == '1' ? "OneSection" : "FourSections") +
+                     (info.param.dynamics == Dynamics::second_order ? "Second" : "First") + "_" +
+                     to_string(info.param.method);
+  if (info.param.looser != 1.0) {
+    name += '_';
+    name += std::to_string(static_cast<int>(info.param.looser));
+    name += "xLooser";
+  }
+  return name;
 }
 INSTANTIATE_TEST_SUITE_P(ArmsModelsMethods, Integration,
                          // max_error: 3x the README's measured error of each case (deterministic)
