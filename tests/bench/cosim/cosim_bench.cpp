@@ -9,6 +9,15 @@
 //     --steps macro steps of 10 ms. Overhead per step = (wall - plant) / steps.
 //  3. Ratio = overhead per step / (hops per step x one-way latency), where hops per step is the length of the
 //     longest chain of messages a macro step waits for (cosim::critical_path_hops).
+//  4. Data only: the same process set and data flows (the state to sensing and the planner, the pose to the
+//     controller and the planner, the setpoint and the command) with no protocol beyond the data: each process
+//     waits on its Inbox for the step-k sample of what it needs and publishes its own, no Clock and no StepAck;
+//     what any lockstep of this process set would cost if every Clock and StepAck were folded into the data.
+//     Per step = wall / steps; its ratio to (hops x one-way latency) the same way. Then the same chain with the
+//     lockstep's other messages added, each waited for as the lockstep waits for it: a Clock(k) from this
+//     process to the three before the state (each waits for it), and then also a StepAck(k) from each of the
+//     three after its output (the controller waits for the planner's and sensing's, this process for all three).
+//     What the lockstep costs beyond the last of these is the participants' and the master's own work.
 // Every reader filters on robot_id (a DDS content-filtered topic) as the services' --robot-id makes them do;
 // --no-robot-filter measures both the floor and the lockstep without the filter.
 // The last stdout line is JSON: one_way_latency_us, hops_per_step, overhead_per_step_us, overhead_ratio, ...
@@ -17,8 +26,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
+#include <variant>
 #include <string>
 #include <vector>
 
@@ -38,12 +50,13 @@ using std::chrono::steady_clock;
 namespace {
 
 struct Options {
-  std::string role = "main";   // main | echo | planner | sensing | controller
+  std::string role = "main";   // main | echo | planner | sensing | controller | data-planner | data-sensing | data-controller
   int domain = 0;              // 0: derived from the pid
   int pings = 2000;
   int steps = 2000;
   std::string profiles;
   bool robot_filter = true;    // readers filter on robot_id (DDS content filter), as the services' --robot-id does
+  int chain = 0;               // part 4: 0 data only, 1 with Clocks, 2 with Clocks and StepAcks
 };
 
 dds::DomainOptions domain_options(const Options& o, const std::string& name) {
@@ -118,6 +131,104 @@ int run_participant(const Options& o) {
   return cosim::exit_code(r);
 }
 
+// Part 4: the newest seq received of each data topic, taking (and dropping) what arrived; -1: nothing yet.
+// Call with inbox.mutex held.
+struct NewestSeq {
+  std::array<std::int64_t, cosim::kDataTopicCount> seq{-1, -1, -1, -1, -1};
+  std::int64_t of(cosim::Inbox& inbox, cosim::DataTopic x) {
+    auto& q = inbox.data[static_cast<std::size_t>(x)];
+    auto& newest = seq[static_cast<std::size_t>(x)];
+    for (const cosim::Received& r : q) {
+      std::visit([&](const auto& m) {
+        if constexpr (requires { m.seq; }) newest = std::max(newest, static_cast<std::int64_t>(m.seq));
+      }, r.message);
+    }
+    q.clear();
+    return newest;
+  }
+};
+
+// Child of part 4: waits for sample k of what it needs, publishes its own sample k.
+int run_data_only(const Options& o) {
+  using cosim::DataTopic;
+  using cosim::Topic;
+  auto t = transport(o, "cosim_bench-" + o.role);
+  cosim::Inbox inbox("arm0");
+  std::vector<Topic> subs;
+  std::vector<DataTopic> needs;
+  Topic output = Topic::setpoint;
+  if (o.role == "data-planner") {
+    subs = {Topic::robot_state, Topic::pose_measurement};
+    needs = {DataTopic::robot_state};
+    output = Topic::setpoint;
+  } else if (o.role == "data-sensing") {
+    subs = {Topic::robot_state};
+    needs = {DataTopic::robot_state};
+    output = Topic::pose_measurement;
+  } else {
+    subs = {Topic::pose_measurement, Topic::setpoint};
+    needs = {DataTopic::pose_measurement, DataTopic::setpoint};
+    output = Topic::tendon_command;
+  }
+  const std::string name = o.role.substr(5);  // "planner", "sensing", "controller"
+  t->advertise(output);
+  if (o.chain >= 1) subs.push_back(Topic::clock);
+  if (o.chain >= 2) {
+    t->advertise(Topic::step_ack);
+    if (name == "controller") subs.push_back(Topic::step_ack);
+  }
+  inbox.attach(*t, subs);
+  NewestSeq newest;
+  const auto acked = [&](const char* who, std::int64_t k) {
+    const auto it = inbox.acks.find(who);
+    return it != inbox.acks.end() && static_cast<std::int64_t>(it->second.step) >= k;
+  };
+  for (std::int64_t k = 0; k < o.steps; ++k) {
+    const auto ready = [&] {
+      bool all = true;
+      for (DataTopic x : needs) all = newest.of(inbox, x) >= k && all;
+      if (o.chain >= 1) all = all && inbox.clock && static_cast<std::int64_t>(inbox.clock->step) >= k;
+      if (o.chain >= 2 && name == "controller") all = all && acked("planner", k) && acked("sensing", k);
+      return all;
+    };
+    if (cosim::wait_on(inbox, ready, steady_clock::now() + std::chrono::seconds(30), std::chrono::seconds(1), nullptr,
+                       [] { return app::stop_requested(); }) != cosim::WaitEnd::ready)
+      return 1;
+    {
+      std::lock_guard lock(inbox.mutex);
+      for (auto& d : inbox.data) d.clear();  // what is not needed (the planner's poses)
+    }
+    if (output == Topic::setpoint) {
+      cosim::Setpoint m;
+      m.robot_id = "arm0";
+      m.seq = static_cast<std::uint64_t>(k);
+      t->publish(cosim::Message(m));
+    } else if (output == Topic::pose_measurement) {
+      cosim::PoseMeasurement m;
+      m.robot_id = "arm0";
+      m.seq = static_cast<std::uint64_t>(k);
+      t->publish(cosim::Message(m));
+    } else {
+      cosim::TendonCommand m;
+      m.robot_id = "arm0";
+      m.seq = static_cast<std::uint64_t>(k);
+      m.source = "controller";
+      m.tension = {1.0, 0.5, 0.25};
+      t->publish(cosim::Message(m));
+    }
+    if (o.chain >= 2) {
+      cosim::StepAck a;
+      a.robot_id = "arm0";
+      a.participant = name;
+      a.step = static_cast<std::uint64_t>(k);
+      t->publish(cosim::Message(a));
+    }
+  }
+  t->flush(std::chrono::milliseconds(500));
+  t->close();
+  return 0;
+}
+
 class Child {
  public:
   Child(const Options& o, const std::string& role) {
@@ -125,7 +236,9 @@ class Child {
     if (pid_ == 0) {
       prctl(PR_SET_PDEATHSIG, SIGTERM);
       const std::string d = std::to_string(o.domain), n = std::to_string(o.pings);
-      std::vector<std::string> args{"/proc/self/exe", "--role", role, "--domain", d, "--pings", n};
+      const std::string steps = std::to_string(o.steps), chain = std::to_string(o.chain);
+      std::vector<std::string> args{"/proc/self/exe", "--role", role, "--domain", d, "--pings", n, "--steps", steps,
+                                    "--chain", chain};
       if (!o.profiles.empty()) args.insert(args.end(), {"--dds-profiles", o.profiles});
       if (!o.robot_filter) args.emplace_back("--no-robot-filter");
       std::vector<char*> argv;
@@ -192,12 +305,69 @@ Lockstep measure_lockstep(const Options& o) {
   return l;
 }
 
+// Part 4: this process publishes RobotState k (after Clock k, with o.chain >= 1) and waits for TendonCommand k
+// (and the three StepAcks k, with o.chain 2); the first step's messages are repeated every 100 ms until the chain
+// answers (discovery). Returns the wall time per step [us] after 50 warm-up steps.
+double measure_data_only(const Options& o) {
+  auto t = transport(o, "cosim_bench-data-physics");
+  cosim::Inbox inbox("arm0");
+  t->advertise(cosim::Topic::robot_state);
+  if (o.chain >= 1) t->advertise(cosim::Topic::clock);
+  std::vector<cosim::Topic> subs{cosim::Topic::tendon_command};
+  if (o.chain >= 2) subs.push_back(cosim::Topic::step_ack);
+  inbox.attach(*t, subs);
+  std::vector<std::unique_ptr<Child>> children;
+  for (const char* role : {"data-planner", "data-sensing", "data-controller"}) children.push_back(std::make_unique<Child>(o, role));
+  constexpr std::int64_t kWarmup = 50;
+  steady_clock::time_point start;
+  NewestSeq newest;
+  for (std::int64_t k = 0; k < o.steps; ++k) {
+    if (k == kWarmup) start = steady_clock::now();
+    cosim::RobotState s;
+    s.robot_id = "arm0";
+    s.seq = static_cast<std::uint64_t>(k);
+    s.q.assign(6, 0.0);
+    s.q_dot.assign(6, 0.0);
+    s.tension = {0.0, 0.0, 0.0};
+    cosim::Clock c;
+    c.robot_id = "arm0";
+    c.step = static_cast<std::uint64_t>(k);
+    const auto send = [&] {
+      if (o.chain >= 1) t->publish(cosim::Message(c));
+      t->publish(cosim::Message(s));
+    };
+    send();
+    const auto answered = [&] {
+      bool all = newest.of(inbox, cosim::DataTopic::tendon_command) >= k;
+      if (o.chain >= 2) {
+        for (const char* who : {"planner", "sensing", "controller"}) {
+          const auto it = inbox.acks.find(who);
+          all = all && it != inbox.acks.end() && static_cast<std::int64_t>(it->second.step) >= k;
+        }
+      }
+      return all;
+    };
+    const auto end = cosim::wait_on(inbox, answered, steady_clock::now() + std::chrono::seconds(k == 0 ? 30 : 5),
+                                    std::chrono::milliseconds(100), k == 0 ? std::function<void()>(send) : nullptr,
+                                    [] { return app::stop_requested(); });
+    if (end != cosim::WaitEnd::ready) throw std::runtime_error("data-only chain: no command " + std::to_string(k));
+  }
+  const double wall_us = std::chrono::duration<double, std::micro>(steady_clock::now() - start).count();
+  for (auto& c : children) {
+    if (const int code = c->wait(); code != 0) throw std::runtime_error("a data-only child exited with " + std::to_string(code));
+  }
+  t->close();
+  return wall_us / static_cast<double>(o.steps - kWarmup);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App cli{"cosim_bench: lockstep overhead per macro step against the transport's one-way latency"};
   Options o;
   cli.add_option("--role", o.role, "internal: the role of a child process");
+  cli.add_option("--chain", o.chain, "internal: a data-only child's messages (0 data, 1 with Clocks, 2 with StepAcks)")
+      ->check(CLI::Range(0, 2));
   cli.add_option("--domain", o.domain, "DDS domain (default: from the pid, 1..232)")->check(CLI::Range(0, 232));
   cli.add_option("--pings", o.pings, "round trips measured for the floor")->check(CLI::Range(200, 1'000'000));
   cli.add_option("--steps", o.steps, "macro steps of the lockstep run")->check(CLI::Range(100, 10'000'000));
@@ -209,10 +379,19 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::warn);
   try {
     if (o.role == "echo") return dds::run_echo(domain_options(o, "cosim_bench-echo"), o.pings, [] { return app::stop_requested(); });
+    if (o.role.rfind("data-", 0) == 0) return run_data_only(o);
     if (o.role != "main") return run_participant(o);
     if (o.domain == 0) o.domain = 1 + static_cast<int>(getpid() % 232);
     const dds::PingResult ping = measure_floor(o);
     const Lockstep l = measure_lockstep(o);
+    double chain_us[3];
+    for (int chain = 0; chain < 3; ++chain) {
+      Options c = o;
+      c.chain = chain;
+      chain_us[chain] = measure_data_only(c);
+    }
+    const double data_only_us = chain_us[0];
+    const double data_only_ratio = data_only_us / (l.hops * ping.one_way_p50_us);
     const double overhead_us = (l.wall_s - l.plant_s) / static_cast<double>(l.steps) * 1e6;
     const double ratio = overhead_us / (l.hops * ping.one_way_p50_us);
     std::printf("transport floor: one way p50 %.1f us, p99 %.1f us (%d round trips)\n", ping.one_way_p50_us, ping.one_way_p99_us, o.pings);
@@ -220,12 +399,16 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(l.steps), l.wall_s, l.plant_s, l.wait_s, l.hops);
     std::printf("overhead %.1f us per step = %.2f x (hops x one-way latency); %.1f x real time without physics\n",
                 overhead_us, ratio, 0.01 * static_cast<double>(l.steps) / l.wall_s);
+    std::printf("data only (no Clock, no StepAck): %.1f us per step = %.2f x (hops x one-way latency); with the Clocks "
+                "%.1f us, with the Clocks and StepAcks %.1f us\n",
+                data_only_us, data_only_ratio, chain_us[1], chain_us[2]);
     std::printf(
         "{\"one_way_latency_us\": %.2f, \"one_way_latency_p99_us\": %.2f, \"hops_per_step\": %d, "
         "\"overhead_per_step_us\": %.2f, \"overhead_ratio\": %.3f, \"steps\": %llu, \"wall_s\": %.4f, "
-        "\"plant_s\": %.4f, \"robot_filter\": %s}\n",
+        "\"plant_s\": %.4f, \"data_only_per_step_us\": %.2f, \"data_only_ratio\": %.3f, "
+        "\"with_clocks_per_step_us\": %.2f, \"with_clocks_and_acks_per_step_us\": %.2f, \"robot_filter\": %s}\n",
         ping.one_way_p50_us, ping.one_way_p99_us, l.hops, overhead_us, ratio, static_cast<unsigned long long>(l.steps), l.wall_s,
-        l.plant_s, o.robot_filter ? "true" : "false");
+        l.plant_s, data_only_us, data_only_ratio, chain_us[1], chain_us[2], o.robot_filter ? "true" : "false");
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cosim_bench: %s\n", e.what());
