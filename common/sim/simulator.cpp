@@ -269,7 +269,8 @@ struct Simulator::Impl final : RosenbrockProblem {
   // second order: I - c W = [[I, -c I], [-c W21, I - c W22]] by its Schur complement S = I - c W22 - c^2 W21
   //   (x2 = S^-1 (b2 + c W21 b1), x1 = b1 + c x2);
   // first order, index-1 form (mass matrix diag(I, 0)): diag(I, 0) - c W = [[I, -c I], [-c W21, -c W22]], by
-  //   S = -W22 - c W21 = (D - dF_drag/dq_dot) + c K:  x2 = S^-1 (b2 / c + W21 b1), x1 = b1 + c x2.
+  //   S = -W22 - c W21 = (D - dF_drag/dq_dot) + c dF/dq (the W-method: c K):  x2 = S^-1 (b2 / c + W21 b1),
+  //   x1 = b1 + c x2.
   bool factor(double c) override {
     w_c = c;
     if (options.dynamics == Dynamics::second_order) {

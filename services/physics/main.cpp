@@ -42,7 +42,8 @@ int main(int argc, char** argv) {
   cli.add_option("--method", solver.method,
                  "integrator: bdf (CVODE), esdirk (ARKODE ESDIRK436), rosenbrock_w (ROS34PW2; the fastest for "
                  "--dynamics first on four sections), ida (IDA) or rodas (RODASPR2; the fastest for --dynamics first "
-                 "on one section); ida and rodas with --dynamics first only")
+                 "on one section with --rel-tol 3e-2 --abs-tol 3e-4, at a tip error of 2 um); ida and rodas with "
+                 "--dynamics first only")
       ->transform(CLI::CheckedTransformer(sim::method_names()))
       ->default_str("bdf");
   cli.add_option("--rel-tol", rel_tol, "integrator relative tolerance (default: the simulator's)");

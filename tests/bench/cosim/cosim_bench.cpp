@@ -134,7 +134,11 @@ int run_participant(const Options& o) {
 // Part 4: the newest seq received of each data topic, taking (and dropping) what arrived; -1: nothing yet.
 // Call with inbox.mutex held.
 struct NewestSeq {
-  std::array<std::int64_t, cosim::kDataTopicCount> seq{-1, -1, -1, -1, -1};
+  std::array<std::int64_t, cosim::kDataTopicCount> seq = [] {
+    std::array<std::int64_t, cosim::kDataTopicCount> a;
+    a.fill(-1);
+    return a;
+  }();
   std::int64_t of(cosim::Inbox& inbox, cosim::DataTopic x) {
     auto& q = inbox.data[static_cast<std::size_t>(x)];
     auto& newest = seq[static_cast<std::size_t>(x)];
@@ -152,8 +156,8 @@ struct NewestSeq {
 int run_data_only(const Options& o) {
   using cosim::DataTopic;
   using cosim::Topic;
+  cosim::Inbox inbox("arm0");  // declared first: it outlives the transport, whose destructor closes it
   auto t = transport(o, "cosim_bench-" + o.role);
-  cosim::Inbox inbox("arm0");
   std::vector<Topic> subs;
   std::vector<DataTopic> needs;
   Topic output = Topic::setpoint;
@@ -309,8 +313,8 @@ Lockstep measure_lockstep(const Options& o) {
 // (and the three StepAcks k, with o.chain 2); the first step's messages are repeated every 100 ms until the chain
 // answers (discovery). Returns the wall time per step [us] after 50 warm-up steps.
 double measure_data_only(const Options& o) {
+  cosim::Inbox inbox("arm0");  // declared first: it outlives the transport, whose destructor closes it
   auto t = transport(o, "cosim_bench-data-physics");
-  cosim::Inbox inbox("arm0");
   t->advertise(cosim::Topic::robot_state);
   if (o.chain >= 1) t->advertise(cosim::Topic::clock);
   std::vector<cosim::Topic> subs{cosim::Topic::tendon_command};

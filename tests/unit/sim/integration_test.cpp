@@ -123,8 +123,8 @@ INSTANTIATE_TEST_SUITE_P(ArmsModelsMethods, Integration,
                                            Case{k4, k2nd, Method::rosenbrock_w, 3 * 36e-6, 1000, 4500},
                                            Case{k4, k1st, Method::rosenbrock_w, 3 * 6.8e-6, 1000, 4500}),
                          case_name);
-// IDA and RODASPR2 integrate the first-order model only; RODASPR2 also 100x looser, where it takes about one step
-// per 10 ms input interval
+// IDA and RODASPR2 integrate the first-order model only; RODASPR2 also 100x looser, where it takes 1.2 steps per
+// 10 ms input interval
 INSTANTIATE_TEST_SUITE_P(ArmsFirstOrderOnly, Integration,
                          ::testing::Values(Case{k1, k1st, Method::ida, 3 * 0.81e-6, 2500, 3500},
                                            Case{k4, k1st, Method::ida, 3 * 1.3e-6, 2500, 3000},

@@ -1,5 +1,6 @@
 // The Rosenbrock integrator's two tableaus against known answers: their structure (consistent, stiffly accurate)
-// and their orders of convergence on an ODE and on a semi-explicit index-1 DAE with exact solutions.
+// and their orders of convergence on an ODE and on a semi-explicit index-1 DAE with exact solutions, with the
+// Jacobian and with an inexact W (which the W-method takes and the Rosenbrock method does not).
 #include "sim/rosenbrock.hpp"
 
 #include <Eigen/LU>
@@ -11,7 +12,9 @@
 namespace softloop::sim {
 namespace {
 
-// y' = -y^2, y(0) = 1: y = 1 / (1 + t). W = the Jacobian -2y at the step's start.
+// y' = -y^2, y(0) = 1: y = 1 / (1 + t). W = the Jacobian -2y at the step's start, or (kExactW false) -1, what a
+// W-method may take.
+template <bool kExactW = true>
 class Riccati final : public RosenbrockProblem {
  public:
   bool rhs(const Eigen::VectorXd& y, Eigen::VectorXd& f) override {
@@ -19,7 +22,7 @@ class Riccati final : public RosenbrockProblem {
     return true;
   }
   bool set_w(const Eigen::VectorXd& y) override {
-    w_ = -2.0 * y(0);
+    w_ = kExactW ? -2.0 * y(0) : -1.0;
     return true;
   }
   bool factor(double c) override {
@@ -38,7 +41,9 @@ class Riccati final : public RosenbrockProblem {
 };
 
 // The index-1 DAE q' = z, 0 = -(z + q^3) (mass matrix diag(1, 0)), q(0) = 1: q = 1 / sqrt(1 + 2t), z = -q^3.
-// W = [[0, 1], [-3 q^2, -1]], the Jacobian of f = [z; -(z + q^3)].
+// W = [[0, 1], [-3 q^2, -1]], the Jacobian of f = [z; -(z + q^3)]; or (kExactW false) W21 = -1 in place of -3 q^2,
+// as the simulator's W-method takes -K in place of -dF/dq.
+template <bool kExactW = true>
 class IndexOne final : public RosenbrockProblem {
  public:
   bool rhs(const Eigen::VectorXd& y, Eigen::VectorXd& f) override {
@@ -46,7 +51,7 @@ class IndexOne final : public RosenbrockProblem {
     return true;
   }
   bool set_w(const Eigen::VectorXd& y) override {
-    W_ << 0.0, 1.0, -3.0 * y(0) * y(0), -1.0;
+    W_ << 0.0, 1.0, kExactW ? -3.0 * y(0) * y(0) : -1.0, -1.0;
     return true;
   }
   bool factor(double c) override {
@@ -132,7 +137,7 @@ TEST(Rosenbrock, TableausAreConsistentAndStifflyAccurate) {
 
 TEST(Rosenbrock, FromTheSecondCallEachCallIsOneStep) {
   long steps = 0;
-  error_at_one<Riccati>(rodaspr2(), 40, &steps);
+  error_at_one<Riccati<>>(rodaspr2(), 40, &steps);
   // the first call: 1e-4, 4e-4, 1.6e-3, 6.4e-3, then the remainder of 0.025
   EXPECT_EQ(steps, 39 + 5);
 }
@@ -144,13 +149,24 @@ void expect_order(const std::vector<double>& orders, double p, const char* what)
 }
 
 TEST(Rosenbrock, Ros34pw2IsOfOrderThreeOnAnOdeAndAnIndexOneDae) {
-  expect_order(observed_orders<Riccati>(ros34pw2()), 3.0, "ODE");
-  expect_order(observed_orders<IndexOne>(ros34pw2()), 3.0, "index-1 DAE");
+  expect_order(observed_orders<Riccati<>>(ros34pw2()), 3.0, "ODE");
+  expect_order(observed_orders<IndexOne<>>(ros34pw2()), 3.0, "index-1 DAE");
+}
+
+TEST(Rosenbrock, Ros34pw2KeepsOrderThreeWithAnInexactW) {
+  expect_order(observed_orders<Riccati<false>>(ros34pw2()), 3.0, "ODE, W = -1");
+  expect_order(observed_orders<IndexOne<false>>(ros34pw2()), 3.0, "index-1 DAE, W21 = -1");
+}
+
+// RODASPR2 is a Rosenbrock method, not a W-method: with the same W in place of the Jacobian it is of order 1
+TEST(Rosenbrock, Rodaspr2FallsToOrderOneWithAnInexactW) {
+  expect_order(observed_orders<Riccati<false>>(rodaspr2()), 1.0, "ODE, W = -1");
+  expect_order(observed_orders<IndexOne<false>>(rodaspr2()), 1.0, "index-1 DAE, W21 = -1");
 }
 
 TEST(Rosenbrock, Rodaspr2IsOfOrderFourOnAnOdeAndAnIndexOneDae) {
-  expect_order(observed_orders<Riccati>(rodaspr2()), 4.0, "ODE");
-  expect_order(observed_orders<IndexOne>(rodaspr2()), 4.0, "index-1 DAE");
+  expect_order(observed_orders<Riccati<>>(rodaspr2()), 4.0, "ODE");
+  expect_order(observed_orders<IndexOne<>>(rodaspr2()), 4.0, "index-1 DAE");
 }
 
 }  // namespace
