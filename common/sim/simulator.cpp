@@ -418,14 +418,15 @@ struct Simulator::Impl final : RosenbrockProblem {
   }
 
   void read_state() {
+    if (rosenbrock()) {
+      q = rw_y.head(n);
+      q_dot = rw_y.tail(n);
+      return;
+    }
     const double* p = N_VGetArrayPointer(y.get());
     q = Eigen::Map<const Eigen::VectorXd>(p, n);
     if (options.dynamics == Dynamics::second_order) q_dot = Eigen::Map<const Eigen::VectorXd>(p + n, n);
     if (yp) q_dot = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(yp.get()), n);
-    if (rosenbrock()) {
-      q = rw_y.head(n);
-      q_dot = rw_y.tail(n);
-    }
   }
 
   SolverStats counters() const {

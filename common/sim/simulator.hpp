@@ -133,7 +133,7 @@ class Simulator {
   bool right_hand_side(const Eigen::VectorXd& y, Eigen::VectorXd& y_dot);
 
   // The first-order model's residual (eq. 3) at the held tensions, the function IDA and the first-order
-  // W-method evaluate in place of right_hand_side: r = D q_dot - F_drag(q, q_dot) - tau(q) - F_gravity(q) -
+  // Rosenbrock methods evaluate in place of right_hand_side: r = D q_dot - F_drag(q, q_dot) - tau(q) - F_gravity(q) -
   // F_tip(q) + K q (n_q), 0 where q_dot is the rate right_hand_side gives at q. False if r is not finite. For
   // benchmarks and tests: it does not move the simulator's state. No allocation once r is sized.
   bool first_order_residual(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot, Eigen::VectorXd& r);

@@ -134,11 +134,8 @@ int run_participant(const Options& o) {
 // Part 4: the newest seq received of each data topic, taking (and dropping) what arrived; -1: nothing yet.
 // Call with inbox.mutex held.
 struct NewestSeq {
-  std::array<std::int64_t, cosim::kDataTopicCount> seq = [] {
-    std::array<std::int64_t, cosim::kDataTopicCount> a;
-    a.fill(-1);
-    return a;
-  }();
+  std::array<std::int64_t, cosim::kDataTopicCount> seq;
+  NewestSeq() { seq.fill(-1); }
   std::int64_t of(cosim::Inbox& inbox, cosim::DataTopic x) {
     auto& q = inbox.data[static_cast<std::size_t>(x)];
     auto& newest = seq[static_cast<std::size_t>(x)];
@@ -152,6 +149,12 @@ struct NewestSeq {
   }
 };
 
+// Part 4: `who` has acknowledged step k. Call with inbox.mutex held.
+bool acked(const cosim::Inbox& inbox, const char* who, std::int64_t k) {
+  const auto it = inbox.acks.find(who);
+  return it != inbox.acks.end() && static_cast<std::int64_t>(it->second.step) >= k;
+}
+
 // Child of part 4: waits for sample k of what it needs, publishes its own sample k.
 int run_data_only(const Options& o) {
   using cosim::DataTopic;
@@ -160,7 +163,7 @@ int run_data_only(const Options& o) {
   auto t = transport(o, "cosim_bench-" + o.role);
   std::vector<Topic> subs;
   std::vector<DataTopic> needs;
-  Topic output = Topic::setpoint;
+  Topic output;
   if (o.role == "data-planner") {
     subs = {Topic::robot_state, Topic::pose_measurement};
     needs = {DataTopic::robot_state};
@@ -183,16 +186,12 @@ int run_data_only(const Options& o) {
   }
   inbox.attach(*t, subs);
   NewestSeq newest;
-  const auto acked = [&](const char* who, std::int64_t k) {
-    const auto it = inbox.acks.find(who);
-    return it != inbox.acks.end() && static_cast<std::int64_t>(it->second.step) >= k;
-  };
   for (std::int64_t k = 0; k < o.steps; ++k) {
     const auto ready = [&] {
       bool all = true;
       for (DataTopic x : needs) all = newest.of(inbox, x) >= k && all;
       if (o.chain >= 1) all = all && inbox.clock && static_cast<std::int64_t>(inbox.clock->step) >= k;
-      if (o.chain >= 2 && name == "controller") all = all && acked("planner", k) && acked("sensing", k);
+      if (o.chain >= 2 && name == "controller") all = all && acked(inbox, "planner", k) && acked(inbox, "sensing", k);
       return all;
     };
     if (cosim::wait_on(inbox, ready, steady_clock::now() + std::chrono::seconds(30), std::chrono::seconds(1), nullptr,
@@ -344,10 +343,7 @@ double measure_data_only(const Options& o) {
     const auto answered = [&] {
       bool all = newest.of(inbox, cosim::DataTopic::tendon_command) >= k;
       if (o.chain >= 2) {
-        for (const char* who : {"planner", "sensing", "controller"}) {
-          const auto it = inbox.acks.find(who);
-          all = all && it != inbox.acks.end() && static_cast<std::int64_t>(it->second.step) >= k;
-        }
+        for (const char* who : {"planner", "sensing", "controller"}) all = all && acked(inbox, who, k);
       }
       return all;
     };

@@ -1,7 +1,7 @@
 // The work the Simulator does per simulated second under random tendon babbling sampled at 100 Hz, water on:
 // the single-section arm (6 DoF) and the tapered 4-section arm (24 DoF), second- and first-order models, each
-// integration method (CVODE BDF, the default; ARKODE ESDIRK; the ROS34PW2 W-method; IDA on the first-order model's
-// residual); and the cost of one right-hand side.
+// integration method (CVODE BDF, the default; ARKODE ESDIRK; the ROS34PW2 W-method; IDA and RODASPR2 on the
+// first-order model's residual); and the cost of one right-hand side.
 //
 //   build/bin/physics_bench                                   # all
 //   build/bin/physics_bench --benchmark_filter=Babbling
@@ -12,7 +12,7 @@
 //   rhs_us                 the cost of one right-hand side of this model [us] (Simulator::right_hand_side),
 //                          timed in the same process
 //   res_us                 first order: the cost of one residual of eq. 3 [us] (Simulator::first_order_residual,
-//                          what IDA and the W-method evaluate instead; their "rhs" counts these)
+//                          what IDA and the Rosenbrock methods evaluate instead; their "rhs" counts these)
 //   work                   CPU time per simulated second / rhs_us: the total work in right-hand-side equivalents
 //   tip_err_um             max over the 300 samples of |tip - tip of the tight solution| [um]; the tight
 //                          solution: CVODE BDF, rel 1e-9, abs 1e-11 (rates 1e-11), the same inputs
