@@ -42,6 +42,10 @@ cosim::ParticipantOptions ControllerNode::participant_options(const std::string&
   return o;
 }
 
+cosim::OutputCadence ControllerNode::cadence() const {
+  return cosim::output_cadence(cosim::CadenceKind::newest_per_step, grid_, options_.latency_ns);
+}
+
 void ControllerNode::on_step(const cosim::StepInputs& in, cosim::StepOutputs& out) {
   for (const auto& u : in.model_updates) {
     if (u.kind != required_model(options_.law.kind)) continue;

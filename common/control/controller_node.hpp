@@ -17,6 +17,7 @@
 
 #include "control/controller.hpp"
 #include "control/command_delay.hpp"
+#include "cosim/lockstep.hpp"
 #include "cosim/participant.hpp"
 #include "cosim/time.hpp"
 
@@ -50,6 +51,9 @@ class ControllerNode {
 
   // The participant options this node needs (name "controller", stage 2, its inputs and outputs).
   static cosim::ParticipantOptions participant_options(const std::string& robot_id);
+  // What it publishes, for the lockstep to count without StepAcks (cosim/lockstep.hpp, rule 5): one command per
+  // step that holds control instants, for the newest, at the first step t_k >= t_n + latency.
+  cosim::OutputCadence cadence() const;
 
  private:
   Controller controller_;

@@ -229,9 +229,13 @@ std::optional<RunResult> ClockMaster::await_roster(const std::function<bool()>& 
     std::lock_guard lock(inbox_.mutex);
     for (const auto& n : options_.participants) {
       const Status& s = inbox_.statuses.at(n);
-      roster_.push_back({n, s.stage, s.inputs, s.outputs, {}});
+      roster_.push_back({n, s.stage, s.inputs, s.outputs, {}, s.cadence});
+      if (const auto problem = cadence_problem(s.cadence)) {
+        failure = n + " declares an invalid output cadence (Status.cadence): " + *problem;
+      }
     }
   }
+  if (failure) return fail(*failure);
   std::ranges::sort(roster_, {}, [](const RosterEntry& e) { return std::tie(e.stage, e.name); });
   spdlog::info("{} mode, h = {} ms, roster: {}",
                lockstep_ ? "lockstep" : "real-time x" + std::to_string(*options_.real_time_factor),
@@ -289,7 +293,7 @@ std::optional<RunResult> ClockMaster::await_step(const Clock& clock, const std::
     if (failure) return true;
     no_ack = missing_acks(clock, inbox_.acks);
     if (!no_ack.empty()) return false;
-    required = acked_counts(roster_, inbox_.acks, k)[static_cast<std::size_t>(DataTopic::tendon_command)];
+    required = acked_counts(roster_, inbox_.acks, options_.step_ns, k)[static_cast<std::size_t>(DataTopic::tendon_command)];
     received = inbox_.received[static_cast<std::size_t>(DataTopic::tendon_command)];
     return received >= required;
   };
@@ -311,7 +315,8 @@ std::optional<RunResult> ClockMaster::await_step(const Clock& clock, const std::
   if (failure) return fail("stopping because " + *failure);
   {
     std::lock_guard lock(inbox_.mutex);
-    for (RosterEntry& q : roster_) q.counts = inbox_.acks.at(q.name).counts;
+    const std::vector<TopicCounts> counts = step_counts(roster_, inbox_.acks, options_.step_ns, k);
+    for (std::size_t i = 0; i < roster_.size(); ++i) roster_[i].counts = counts[i];
   }
   counters_.wait_seconds += seconds_since(t0);
   return std::nullopt;

@@ -1,6 +1,7 @@
 #include "cosim/lockstep.hpp"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace softloop::cosim {
 
@@ -25,18 +26,108 @@ bool is_upstream(const RosterEntry& q, std::int16_t stage, TopicMask inputs, Top
   return q.stage < stage && ((q.outputs & inputs) != 0 || (q.inputs & outputs & shared) != 0);
 }
 
+OutputCadence output_cadence(CadenceKind kind, const RateGrid& grid, SimTime latency_ns) {
+  return {kind, grid.numerator(), grid.denominator(), latency_ns};
+}
+
+std::optional<std::string> cadence_problem(const OutputCadence& c) {
+  if (c.kind == CadenceKind::none) return std::nullopt;
+  if (c.kind != CadenceKind::every_instant && c.kind != CadenceKind::newest_per_step) {
+    return "kind " + std::to_string(static_cast<int>(c.kind)) + ", not a CadenceKind";
+  }
+  if (c.rate_numerator <= 0) return "rate_numerator " + std::to_string(c.rate_numerator) + ", must be > 0";
+  if (c.rate_denominator <= 0) return "rate_denominator " + std::to_string(c.rate_denominator) + ", must be > 0";
+  if (c.rate_denominator > kNanosecondsPerSecond) {
+    return "rate_denominator " + std::to_string(c.rate_denominator) + ", must be <= 1e9";
+  }
+  if (c.rate_numerator / c.rate_denominator >= kNanosecondsPerSecond) {
+    return "rate " + std::to_string(c.rate_numerator) + "/" + std::to_string(c.rate_denominator) + " Hz, must be < 1e9 Hz";
+  }
+  if (c.latency_ns < 0) return "latency_ns " + std::to_string(c.latency_ns) + ", must be >= 0";
+  return std::nullopt;
+}
+
+std::uint64_t declared_count(const OutputCadence& c, SimTime h, std::uint64_t k) {
+  __extension__ typedef __int128 int128;  // exact products of steps, ns and rates
+  if (!c.declared() || cadence_problem(c) || h <= 0) return 0;  // (a Clock from outside may carry anything)
+  const RateGrid grid(c.rate_numerator, c.rate_denominator);
+  const int128 t_k = static_cast<int128>(std::min<std::uint64_t>(k, INT64_MAX)) * h;
+  // instants t_n <= x are published by step k
+  const SimTime x = static_cast<SimTime>(std::min<int128>(t_k - c.latency_ns, INT64_MAX - 1));
+  if (x < 0) return 0;
+  // the period 1e9 den / num [ns] is below h: every step holds an instant, and the newest decides
+  const bool every_step = c.kind == CadenceKind::newest_per_step &&
+                          static_cast<int128>(kNanosecondsPerSecond) * c.rate_denominator <
+                              static_cast<int128>(h) * c.rate_numerator;
+  const std::int64_t after = grid.first_at_or_after(x + 1);  // the first instant > x
+  if (!every_step) return static_cast<std::uint64_t>(after);
+  // steps j with d_j <= x: those with t_j < t_after (d_j is the newest instant <= t_j)
+  const int128 t_after = grid.time_of(after);
+  return static_cast<std::uint64_t>((t_after + h - 1) / h);
+}
+
+TopicCounts declared_counts(const RosterEntry& q, SimTime h, std::uint64_t k) {
+  TopicCounts c{};
+  const std::uint64_t n = declared_count(q.cadence, h, k);
+  for (std::size_t x = 0; x < kDataTopicCount; ++x) {
+    if ((q.outputs & mask_of(static_cast<DataTopic>(x))) != 0) c[x] = n;
+  }
+  return c;
+}
+
+bool needs_ack(const RosterEntry& q, std::int16_t stage, TopicMask inputs, TopicMask outputs, TopicMask shared) {
+  if (!is_upstream(q, stage, inputs, outputs, shared)) return false;
+  return !q.cadence.declared() || (q.inputs & outputs & shared) != 0;
+}
+
+namespace {
+// Whether a declared participant publishes a sample in step k: its declared count grows there.
+bool publishes_in(const OutputCadence& c, SimTime h, std::uint64_t k) {
+  return declared_count(c, h, k) > (k == 0 ? 0 : declared_count(c, h, k - 1));
+}
+
+// The physics knows that roster[i] has ended step k once it has its StepAck(k) or roster[i] is covered at k
+// (rule 5): it publishes in step k, and the physics counts that sample (TendonCommand) or a participant downstream
+// of it waits for it (reads it, acts after it). The physics knows when that one ended step k in turn: by its
+// StepAck, or because it is covered itself.
+bool covered(const std::vector<RosterEntry>& roster, std::size_t i, TopicMask shared, SimTime h, std::uint64_t k) {
+  const RosterEntry& q = roster[i];
+  if (!q.cadence.declared() || !publishes_in(q.cadence, h, k)) return false;
+  if ((q.outputs & mask_of(DataTopic::tendon_command)) != 0) return true;
+  return std::ranges::any_of(roster, [&](const RosterEntry& r) {
+    return &r != &q && (q.outputs & r.inputs) != 0 && is_upstream(q, r.stage, r.inputs, r.outputs, shared);
+  });
+}
+}  // namespace
+
+bool master_needs_ack(const std::vector<RosterEntry>& roster, std::size_t i, SimTime h, std::uint64_t k) {
+  return !covered(roster, i, shared_outputs(roster), h, k);
+}
+
+bool acks_needed(const std::vector<RosterEntry>& roster, std::size_t i, SimTime h, std::uint64_t k) {
+  if (master_needs_ack(roster, i, h, k)) return true;
+  const TopicMask shared = shared_outputs(roster);
+  return std::ranges::any_of(roster, [&](const RosterEntry& p) {
+    return needs_ack(roster[i], p.stage, p.inputs, p.outputs, shared);
+  });
+}
+
 TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs,
                                   TopicMask outputs) {
   TopicCounts required{};
   required[static_cast<std::size_t>(DataTopic::robot_state)] = clock.state_count;
   const TopicMask shared = shared_outputs(clock.roster);
   for (const RosterEntry& q : clock.roster) {
-    const TopicCounts* c = &q.counts;
+    TopicCounts c = q.counts;
     if (is_upstream(q, stage, inputs, outputs, shared)) {
       const auto it = acks.find(q.name);
-      if (it != acks.end() && it->second.step == clock.step) c = &it->second.counts;
+      if (q.cadence.declared()) {
+        c = declared_counts(q, clock.step_ns, clock.step);  // rule 5
+      } else if (it != acks.end() && it->second.step == clock.step) {
+        c = it->second.counts;
+      }
     }
-    for (std::size_t x = 0; x < kDataTopicCount; ++x) required[x] += (*c)[x];
+    for (std::size_t x = 0; x < kDataTopicCount; ++x) required[x] += c[x];
   }
   return required;
 }
@@ -46,15 +137,18 @@ std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks, 
   std::vector<std::string> missing;
   const TopicMask shared = shared_outputs(clock.roster);
   for (const RosterEntry& q : clock.roster) {
-    if (is_upstream(q, stage, inputs, outputs, shared) && !has_ack(acks, q.name, clock.step)) missing.push_back(q.name);
+    if (needs_ack(q, stage, inputs, outputs, shared) && !has_ack(acks, q.name, clock.step)) missing.push_back(q.name);
   }
   return missing;
 }
 
 std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks) {
   std::vector<std::string> missing;
-  for (const RosterEntry& q : clock.roster) {
-    if (!has_ack(acks, q.name, clock.step)) missing.push_back(q.name);
+  for (std::size_t i = 0; i < clock.roster.size(); ++i) {
+    const RosterEntry& q = clock.roster[i];
+    if (!has_ack(acks, q.name, clock.step) && master_needs_ack(clock.roster, i, clock.step_ns, clock.step)) {
+      missing.push_back(q.name);
+    }
   }
   return missing;
 }
@@ -66,12 +160,25 @@ const RosterEntry* find_in_roster(const Clock& clock, const std::string& name) {
   return nullptr;
 }
 
-TopicCounts acked_counts(const std::vector<RosterEntry>& roster, const AckTable& acks, std::uint64_t step) {
-  TopicCounts sum{};
-  for (const RosterEntry& q : roster) {
+std::vector<TopicCounts> step_counts(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h,
+                                     std::uint64_t step) {
+  std::vector<TopicCounts> counts(roster.size(), TopicCounts{});
+  for (std::size_t i = 0; i < roster.size(); ++i) {
+    const RosterEntry& q = roster[i];
     const auto it = acks.find(q.name);
-    if (it == acks.end() || it->second.step != step) continue;
-    for (std::size_t x = 0; x < kDataTopicCount; ++x) sum[x] += it->second.counts[x];
+    if (q.cadence.declared()) {
+      counts[i] = declared_counts(q, h, step);
+    } else if (it != acks.end() && it->second.step == step) {
+      counts[i] = it->second.counts;
+    }
+  }
+  return counts;
+}
+
+TopicCounts acked_counts(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h, std::uint64_t step) {
+  TopicCounts sum{};
+  for (const TopicCounts& c : step_counts(roster, acks, h, step)) {
+    for (std::size_t x = 0; x < kDataTopicCount; ++x) sum[x] += c[x];
   }
   return sum;
 }

@@ -27,6 +27,16 @@
 //     the integration is split there.
 //  4. No progress for longer than the wall-clock timeout -> the waiting side fails, naming what it waits for.
 //     A participant that fails or stops publishes Status{failed|stopped}; everyone else then fails at once.
+//  5. A participant may declare in its Status what it will publish (OutputCadence: one sample per instant of a
+//     rate grid, a latency after it). Its counts at the end of step k are then declared_counts(), and it fails the
+//     run if what it published differs. Nobody needs its StepAck to count its samples: a participant p waits for
+//     its StepAck(k) only if it also reads one of p's shared outputs (the order of rule 2), and the physics only
+//     if it is not covered at step k: covered when it publishes a sample in step k and that sample is a
+//     TendonCommand (whose count the physics waits for) or an input of a downstream participant r, which waited
+//     for it, and whose end of step k the physics knows (by r's StepAck, or r is covered itself). The physics
+//     must know that every participant ended step k before Clock(k+1), or a late one would miss a Clock. A
+//     participant sends StepAck(k) only if someone needs it (the demo's sensing and controller at 100 Hz without
+//     latency send none; with a latency of L, the controller acks the steps before its first command).
 //  The last Clock has end_of_run = true (t_K = duration): nobody acts on it; participants finish.
 // Data from participants of the same or a higher stage is counted through the roster counts of the Clock
 // (their output of earlier steps): a stage-2 controller learns that way how many ModelUpdates a stage-2
@@ -54,6 +64,27 @@ TopicMask shared_outputs(const std::vector<RosterEntry>& roster);
 // rule 2); `shared` = shared_outputs(roster).
 bool is_upstream(const RosterEntry& q, std::int16_t stage, TopicMask inputs, TopicMask outputs, TopicMask shared);
 
+// The cadence of `kind` on this rate grid, each instant's sample published latency_ns [ns] after it.
+OutputCadence output_cadence(CadenceKind kind, const RateGrid& grid, SimTime latency_ns);
+
+// Why a declared cadence is invalid ("rate_numerator 0, must be > 0"), or nullopt if it is valid (kind none is).
+std::optional<std::string> cadence_problem(const OutputCadence& cadence);
+
+// The samples a participant with this declared cadence has published on each output by the end of step k, for
+// macro steps of h [ns] (t_k = k h): every_instant #{n : t_n + L <= t_k}; newest_per_step the number of steps
+// j <= k whose newest instant d_j (one in (t_{j-1}, t_j]) has d_j + L <= t_k (equal to every_instant when the
+// grid's period is at least h). rule 5
+std::uint64_t declared_count(const OutputCadence& cadence, SimTime h, std::uint64_t k);
+// declared_count on each of q's outputs, 0 elsewhere.
+TopicCounts declared_counts(const RosterEntry& q, SimTime h, std::uint64_t k);
+
+// True if a participant of this stage, inputs and outputs must wait for q's StepAck (rules 2 and 5).
+bool needs_ack(const RosterEntry& q, std::int16_t stage, TopicMask inputs, TopicMask outputs, TopicMask shared);
+// True if the physics must wait for the StepAck(k) of roster[i] (rules 3 and 5), with macro steps of h [ns].
+bool master_needs_ack(const std::vector<RosterEntry>& roster, std::size_t i, SimTime h, std::uint64_t k);
+// True if anyone in the run (the physics or a roster participant) waits for the StepAck(k) of roster[i].
+bool acks_needed(const std::vector<RosterEntry>& roster, std::size_t i, SimTime h, std::uint64_t k);
+
 // Counts a participant of stage `stage` must have received at step clock.step before acting (rule 2).
 // Upstream participants without StepAck(k) yet count with their roster counts; call missing_acks() first.
 TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs,
@@ -63,14 +94,18 @@ TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16
 // not arrived (rule 2), in roster order.
 std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks, std::int16_t stage, TopicMask inputs,
                                       TopicMask outputs);
-// Every roster participant whose StepAck(clock.step) has not arrived (rule 3: the physics waits for all).
+// Every roster participant whose StepAck(clock.step) the physics needs and has not received (rules 3, 5).
 std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks);
 
 // The roster entry for `name`, or nullptr.
 const RosterEntry* find_in_roster(const Clock& clock, const std::string& name);
 
-// Sums counts[X] over the roster's StepAck(step) (rule 3); participants without it count zero.
-TopicCounts acked_counts(const std::vector<RosterEntry>& roster, const AckTable& acks, std::uint64_t step);
+// Each roster participant's counts at the end of `step` (rules 3, 5): declared_counts if it declares a cadence,
+// else those of its StepAck(step); a participant without either counts zero.
+std::vector<TopicCounts> step_counts(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h,
+                                     std::uint64_t step);
+// Sums step_counts over the roster.
+TopicCounts acked_counts(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h, std::uint64_t step);
 
 // The number of messages in the longest chain a macro step waits for (rules 2-3): Clock(k) to a participant
 // without upstream, a StepAck from each participant to the next one downstream, the last one's StepAck to the

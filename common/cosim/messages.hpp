@@ -82,12 +82,29 @@ struct ModelUpdate {
   std::vector<std::uint8_t> model;     // serialized ModelFile
 };
 
+// What a participant publishes on each of its outputs, declared in its Status before the run (rule 5 of
+// cosim/lockstep.hpp; idl/softloop.idl OutputCadence): one sample per instant t_n of a rate grid
+// (RateGrid(rate_numerator, rate_denominator)), published at the first step t_k >= t_n + latency_ns.
+enum class CadenceKind : std::uint8_t {
+  none = 0,         // not declared: its StepAcks carry its counts
+  every_instant,    // a sample for every instant, several in one step if the rate is above 1/h (a sensor)
+  newest_per_step   // a sample per step that holds instants, for the newest of them (a controller)
+};
+struct OutputCadence {
+  CadenceKind kind = CadenceKind::none;
+  std::int64_t rate_numerator = 0;    // [-] rate = rate_numerator / rate_denominator [Hz]
+  std::int64_t rate_denominator = 1;  // [s]
+  SimTime latency_ns = 0;             // [ns] >= 0
+  bool declared() const { return kind != CadenceKind::none; }
+};
+
 struct RosterEntry {
   std::string name;
   std::int16_t stage = 0;
   TopicMask inputs = 0;                // the data topics it subscribes to
   TopicMask outputs = 0;               // the data topics it publishes
   TopicCounts counts{};                // as of the end of step k-1
+  OutputCadence cadence{};             // its declared output cadence (Status::cadence)
 };
 
 struct Clock {
@@ -132,6 +149,7 @@ struct Status {
   std::int64_t started_ns = 0;         // [ns] Unix epoch
   std::uint64_t dds_deadline_missed = 0;  // [-] DDS deadline QoS misses (not the physics' pacing misses)
   std::uint64_t peers_lost = 0;        // [-] peers seen dying or stopping (real time)
+  OutputCadence cadence{};             // lockstep: what it will publish, if declared (rule 5)
 };
 
 // One sample of any topic; the variant index equals the Topic value.

@@ -115,6 +115,9 @@ LockstepParticipant::LockstepParticipant(std::unique_ptr<Transport> transport, P
     throw std::invalid_argument(options_.name + ": timeout = " + std::to_string(options_.timeout.count()) +
                                 " ms: must be positive");
   }
+  if (const auto problem = cadence_problem(options_.cadence)) {
+    throw std::invalid_argument(options_.name + ": output cadence " + *problem);
+  }
   for (const DataTopic t : options_.inputs) inputs_ |= mask_of(t);
   for (const DataTopic t : options_.outputs) outputs_ |= mask_of(t);
   identity_ = new_identity();
@@ -145,6 +148,7 @@ void LockstepParticipant::publish_status(ParticipantState state, const std::stri
   s.stage = options_.stage;
   s.inputs = inputs_;
   s.outputs = outputs_;
+  s.cadence = options_.cadence;
   s.state = state;
   s.sim_time_ns = last_time_;
   {
@@ -323,6 +327,11 @@ std::optional<RunResult> LockstepParticipant::check_clock(const Clock& clock) {
                 steps_);
   }
   if (!started_ && clock.step != 0) return fail("joined a lockstep run already at step " + std::to_string(clock.step), steps_);
+  for (const RosterEntry& q : clock.roster) {
+    if (const auto problem = cadence_problem(q.cadence)) {
+      return fail("the Clock's roster gives " + q.name + " an invalid output cadence: " + *problem, steps_);
+    }
+  }
   if (clock.step != next_step_) {
     std::string why;
     {
@@ -481,9 +490,30 @@ std::optional<RunResult> LockstepParticipant::drop_unneeded_acks(const Clock& cl
   return std::nullopt;
 }
 
-// Lockstep: the StepAck of this step, with the counts of everything published so far
+// Lockstep, a declared cadence (rule 5): what this participant published by the end of this step is what it
+// declared, which the others count on without its StepAck
+std::optional<RunResult> LockstepParticipant::check_cadence(const Clock& clock) {
+  if (!clock.lockstep || !options_.cadence.declared()) return std::nullopt;
+  const std::uint64_t declared = declared_count(options_.cadence, clock.step_ns, clock.step);
+  for (const DataTopic x : options_.outputs) {
+    const std::uint64_t published = published_[static_cast<std::size_t>(x)];
+    if (published != declared) {
+      return fail("step " + std::to_string(clock.step) + ": published " + std::to_string(published) + " " +
+                      std::string(topic_name(static_cast<Topic>(x))) + " samples in all, but its declared output " +
+                      "cadence makes " + std::to_string(declared),
+                  steps_);
+    }
+  }
+  return std::nullopt;
+}
+
+// Lockstep: the StepAck of this step, with the counts of everything published so far, if anyone waits for it
 std::optional<RunResult> LockstepParticipant::acknowledge(const Clock& clock) {
   if (!clock.lockstep) return std::nullopt;
+  const auto me = std::ranges::find(clock.roster, options_.name, &RosterEntry::name);  // there: check_clock
+  if (!acks_needed(clock.roster, static_cast<std::size_t>(me - clock.roster.begin()), clock.step_ns, clock.step)) {
+    return std::nullopt;
+  }
   StepAck ack;
   ack.robot_id = options_.robot_id;
   ack.participant = options_.name;
@@ -546,6 +576,7 @@ RunResult LockstepParticipant::run(const StepFunction& on_step, const std::funct
       if (auto r = await_inputs_briefly(clock, stop_requested)) return *r;  // upstream samples of t_k, briefly
     }
     if (auto r = act(clock, on_step)) return *r;                       // inputs at <= t_k => on_step => outputs
+    if (auto r = check_cadence(clock)) return *r;                      // as declared
     if (auto r = acknowledge(clock)) return *r;                        // => StepAck of step k
     next_step_ = clock.step + 1;
   }

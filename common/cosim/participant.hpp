@@ -68,6 +68,10 @@ struct ParticipantOptions {
   // [Hz] real time: the rate at which its poses or tendon commands are published (the DDS deadline of those
   // writers: kDeadlineSlack periods, cosim/pacer.hpp). Unset: rate_hz, or no deadline.
   std::optional<double> output_rate_hz;
+  // Lockstep: what it publishes on each of its outputs, declared to the others (rule 5 of cosim/lockstep.hpp) so
+  // that nobody waits for its StepAcks to count them; checked after every step (a difference fails the run).
+  // Not declared (kind none): its StepAcks carry its counts.
+  OutputCadence cadence;
   std::chrono::milliseconds timeout{10'000};    // wall time without progress before the run fails
   std::chrono::milliseconds heartbeat{250};     // Status period while waiting
 };
@@ -177,6 +181,7 @@ class LockstepParticipant {
   std::optional<RunResult> await_inputs(const Clock& clock, const std::function<bool()>& stop_requested);
   std::optional<RunResult> await_inputs_briefly(const Clock& clock, const std::function<bool()>& stop_requested);
   std::optional<RunResult> act(const Clock& clock, const StepFunction& on_step);
+  std::optional<RunResult> check_cadence(const Clock& clock);
   std::optional<RunResult> acknowledge(const Clock& clock);
   std::optional<RunResult> drop_unneeded_acks(const Clock& clock);  // on the first Clock
 

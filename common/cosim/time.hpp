@@ -36,6 +36,8 @@ class RateGrid {
   // The number of instants in [0, t): equals ceil(t * rate) for t >= 0.
   std::int64_t count_before(SimTime t) const { return first_at_or_after(t); }
   double rate_hz() const { return static_cast<double>(numerator_) / static_cast<double>(denominator_); }
+  std::int64_t numerator() const { return numerator_; }      // in lowest terms
+  std::int64_t denominator() const { return denominator_; }
 
  private:
   std::int64_t numerator_;    // events

@@ -83,6 +83,24 @@ msg::ModelUpdate to_idl(const cosim::ModelUpdate& m) {
   return o;
 }
 
+namespace {
+// RosterEntry and Status carry the cadence as flat fields (idl/softloop.idl); an unknown kind stays as it came, for
+// cosim::cadence_problem to name.
+template <class Idl>
+void cadence_to_idl(const cosim::OutputCadence& c, Idl& o) {
+  o.cadence_kind(static_cast<std::uint8_t>(c.kind));
+  o.cadence_rate_numerator(c.rate_numerator);
+  o.cadence_rate_denominator(c.rate_denominator);
+  o.cadence_latency_ns(c.latency_ns);
+}
+template <class Idl>
+cosim::OutputCadence cadence_from_idl(const Idl& m) {
+  return {static_cast<cosim::CadenceKind>(m.cadence_kind()), m.cadence_rate_numerator(), m.cadence_rate_denominator(),
+          m.cadence_latency_ns()};
+}
+}  // namespace
+
+
 msg::Clock to_idl(const cosim::Clock& m) {
   msg::Clock o;
   o.robot_id(bounded(m.robot_id, kName, "Clock", "robot_id"));
@@ -103,6 +121,7 @@ msg::Clock to_idl(const cosim::Clock& m) {
     r.inputs(e.inputs);
     r.outputs(e.outputs);
     r.counts(e.counts);
+    cadence_to_idl(e.cadence, r);
     o.roster().push_back(std::move(r));
   }
   o.real_time_factor(m.real_time_factor);
@@ -141,6 +160,7 @@ msg::Status to_idl(const cosim::Status& m) {
   o.started_ns(m.started_ns);
   o.dds_deadline_missed(m.dds_deadline_missed);
   o.peers_lost(m.peers_lost);
+  cadence_to_idl(m.cadence, o);
   return o;
 }
 
@@ -217,6 +237,7 @@ cosim::Clock from_idl(const msg::Clock& m) {
     e.inputs = r.inputs();
     e.outputs = r.outputs();
     for (std::size_t x = 0; x < cosim::kDataTopicCount; ++x) e.counts[x] = r.counts()[x];
+    e.cadence = cadence_from_idl(r);
     o.roster.push_back(std::move(e));
   }
   o.real_time_factor = m.real_time_factor();
@@ -256,6 +277,7 @@ cosim::Status from_idl(const msg::Status& m) {
   o.started_ns = m.started_ns();
   o.dds_deadline_missed = m.dds_deadline_missed();
   o.peers_lost = m.peers_lost();
+  o.cadence = cadence_from_idl(m);
   return o;
 }
 

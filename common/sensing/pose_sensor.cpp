@@ -33,6 +33,11 @@ void PoseSensor::on_state(const cosim::RobotState& state) {
   held_ = state;
 }
 
+cosim::OutputCadence PoseSensor::cadence() const {
+  if (options_.drop_probability > 0.0 || options_.jitter_ns > 0) return {};
+  return cosim::output_cadence(cosim::CadenceKind::every_instant, grid_, options_.latency_ns);
+}
+
 void PoseSensor::advance_to(cosim::SimTime t, std::vector<cosim::PoseMeasurement>& delivered) {
   sample_until(t);
   line_.pop_due(t, delivered);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cosim/delay_line.hpp"
+#include "cosim/lockstep.hpp"
 #include "cosim/messages.hpp"
 #include "random/random.hpp"
 #include "cosim/time.hpp"
@@ -41,6 +42,10 @@ class PoseSensor {
   // Samples every instant <= t not sampled yet, then moves the measurements due at <= t to `delivered`
   // (robot_id and seq left for the publisher; seq here counts every sample, dropped ones included).
   void advance_to(cosim::SimTime t, std::vector<cosim::PoseMeasurement>& delivered);
+
+  // What it publishes, for the lockstep to count without StepAcks (cosim/lockstep.hpp, rule 5): every instant's
+  // sample at the first step t_k >= t_n + L, if it neither drops nor jitters; not declared otherwise.
+  cosim::OutputCadence cadence() const;
 
   std::uint64_t sampled() const { return sampled_; }   // [-] instants sampled, dropped included
   std::uint64_t dropped() const { return dropped_; }   // [-]

@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
 
     cosim::ParticipantOptions p = control::ControllerNode::participant_options(service.robot_id);
     p.output_rate_hz = rate_hz;  // real time: the DDS deadline of its outputs
+    p.cadence = node.cadence();  // lockstep: no StepAcks needed to count its commands
     p.timeout = std::chrono::milliseconds(static_cast<long>(service.timeout_s * 1000));
     service.domain.participant_name = "softloop-controller";
     cosim::LockstepParticipant participant(dds::make_transport(service.domain), p);

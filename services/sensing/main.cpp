@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
     p.inputs = {cosim::DataTopic::robot_state};
     p.outputs = {cosim::DataTopic::pose_measurement};
     p.output_rate_hz = s.rate_hz;  // real time: the DDS deadline of its outputs
+    p.cadence = sensor.cadence();  // lockstep: no StepAcks needed to count its poses
     p.timeout = std::chrono::milliseconds(static_cast<long>(service.timeout_s * 1000));
     service.domain.participant_name = "softloop-sensing";
     cosim::LockstepParticipant participant(dds::make_transport(service.domain), p);

@@ -6,7 +6,10 @@
 //  2. Lockstep: the demo's tracking process set as separate processes (children of this one) over the same
 //     transport: planner (RobotState, PoseMeasurement -> Setpoint, as the demo's planner reads both), sensing
 //     (RobotState -> PoseMeasurement), controller (PoseMeasurement, Setpoint -> TendonCommand), with the physics (ClockMaster) here on a plant that costs nothing, for
-//     --steps macro steps of 10 ms. Overhead per step = (wall - plant) / steps.
+//     --steps macro steps of 10 ms. Overhead per step = (wall - plant) / steps. Sensing and the controller
+//     declare their output cadence, as softloop-sensing and softloop-controller do (cosim/lockstep.hpp, rule 5):
+//     neither sends a StepAck. Then the same run with nothing declared (every participant acks every step, the
+//     protocol without rule 5): undeclared_overhead_per_step_us.
 //  3. Ratio = overhead per step / (hops per step x one-way latency), where hops per step is the length of the
 //     longest chain of messages a macro step waits for (cosim::critical_path_hops).
 //  4. Data only: the same process set and data flows (the state to sensing and the planner, the pose to the
@@ -57,6 +60,7 @@ struct Options {
   std::string profiles;
   bool robot_filter = true;    // readers filter on robot_id (DDS content filter), as the services' --robot-id does
   int chain = 0;               // part 4: 0 data only, 1 with Clocks, 2 with Clocks and StepAcks
+  bool declare = true;         // part 2: sensing and the controller declare their output cadence (rule 5)
 };
 
 dds::DomainOptions domain_options(const Options& o, const std::string& name) {
@@ -106,6 +110,12 @@ int run_participant(const Options& o) {
     p.stage = 2;
     p.inputs = {cosim::DataTopic::pose_measurement, cosim::DataTopic::setpoint};
     p.outputs = {cosim::DataTopic::tendon_command};
+  }
+  // one sample per 10 ms step each, as the demo's sensing and controller at 100 Hz
+  const cosim::RateGrid every_step(100);
+  if (o.declare && o.role == "sensing") p.cadence = cosim::output_cadence(cosim::CadenceKind::every_instant, every_step, 0);
+  if (o.declare && o.role == "controller") {
+    p.cadence = cosim::output_cadence(cosim::CadenceKind::newest_per_step, every_step, 0);
   }
   cosim::LockstepParticipant participant(transport(o, "cosim_bench-" + o.role), p);
   const auto r = participant.run(
@@ -244,6 +254,7 @@ class Child {
                                     "--chain", chain};
       if (!o.profiles.empty()) args.insert(args.end(), {"--dds-profiles", o.profiles});
       if (!o.robot_filter) args.emplace_back("--no-robot-filter");
+      if (!o.declare) args.emplace_back("--undeclared");
       std::vector<char*> argv;
       for (auto& a : args) argv.push_back(a.data());
       argv.push_back(nullptr);
@@ -372,6 +383,7 @@ int main(int argc, char** argv) {
   cli.add_option("--pings", o.pings, "round trips measured for the floor")->check(CLI::Range(200, 1'000'000));
   cli.add_option("--steps", o.steps, "macro steps of the lockstep run")->check(CLI::Range(100, 10'000'000));
   cli.add_option("--dds-profiles", o.profiles, "Fast DDS XML profiles (e.g. to change the transport)");
+  cli.add_flag("!--undeclared", o.declare, "internal: a lockstep child declares no output cadence");
   cli.add_flag("!--no-robot-filter", o.robot_filter,
                "readers take every robot's samples (default: a content filter on robot_id, as the services use)");
   CLI11_PARSE(cli, argc, argv);
@@ -384,6 +396,9 @@ int main(int argc, char** argv) {
     if (o.domain == 0) o.domain = 1 + static_cast<int>(getpid() % 232);
     const dds::PingResult ping = measure_floor(o);
     const Lockstep l = measure_lockstep(o);
+    Options undeclared = o;
+    undeclared.declare = false;
+    const Lockstep u = measure_lockstep(undeclared);
     double chain_us[3];
     for (int chain = 0; chain < 3; ++chain) {
       Options c = o;
@@ -394,11 +409,15 @@ int main(int argc, char** argv) {
     const double data_only_ratio = data_only_us / (l.hops * ping.one_way_p50_us);
     const double overhead_us = (l.wall_s - l.plant_s) / static_cast<double>(l.steps) * 1e6;
     const double ratio = overhead_us / (l.hops * ping.one_way_p50_us);
+    const double undeclared_us = (u.wall_s - u.plant_s) / static_cast<double>(u.steps) * 1e6;
+    const double undeclared_ratio = undeclared_us / (u.hops * ping.one_way_p50_us);
     std::printf("transport floor: one way p50 %.1f us, p99 %.1f us (%d round trips)\n", ping.one_way_p50_us, ping.one_way_p99_us, o.pings);
     std::printf("lockstep: %llu steps in %.3f s (plant %.3f s, waiting %.3f s), %d hops per step\n",
                 static_cast<unsigned long long>(l.steps), l.wall_s, l.plant_s, l.wait_s, l.hops);
     std::printf("overhead %.1f us per step = %.2f x (hops x one-way latency); %.1f x real time without physics\n",
                 overhead_us, ratio, 0.01 * static_cast<double>(l.steps) / l.wall_s);
+    std::printf("without declared cadences (every participant acks): %.1f us per step = %.2f x\n", undeclared_us,
+                undeclared_ratio);
     std::printf("data only (no Clock, no StepAck): %.1f us per step = %.2f x (hops x one-way latency); with the Clocks "
                 "%.1f us, with the Clocks and StepAcks %.1f us\n",
                 data_only_us, data_only_ratio, chain_us[1], chain_us[2]);
@@ -406,9 +425,11 @@ int main(int argc, char** argv) {
         "{\"one_way_latency_us\": %.2f, \"one_way_latency_p99_us\": %.2f, \"hops_per_step\": %d, "
         "\"overhead_per_step_us\": %.2f, \"overhead_ratio\": %.3f, \"steps\": %llu, \"wall_s\": %.4f, "
         "\"plant_s\": %.4f, \"data_only_per_step_us\": %.2f, \"data_only_ratio\": %.3f, "
-        "\"with_clocks_per_step_us\": %.2f, \"with_clocks_and_acks_per_step_us\": %.2f, \"robot_filter\": %s}\n",
+        "\"with_clocks_per_step_us\": %.2f, \"with_clocks_and_acks_per_step_us\": %.2f, "
+        "\"undeclared_overhead_per_step_us\": %.2f, \"undeclared_overhead_ratio\": %.3f, \"robot_filter\": %s}\n",
         ping.one_way_p50_us, ping.one_way_p99_us, l.hops, overhead_us, ratio, static_cast<unsigned long long>(l.steps), l.wall_s,
-        l.plant_s, data_only_us, data_only_ratio, chain_us[1], chain_us[2], o.robot_filter ? "true" : "false");
+        l.plant_s, data_only_us, data_only_ratio, chain_us[1], chain_us[2], undeclared_us, undeclared_ratio,
+        o.robot_filter ? "true" : "false");
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cosim_bench: %s\n", e.what());

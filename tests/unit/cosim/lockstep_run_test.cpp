@@ -9,6 +9,7 @@
 
 #include "cosim/clock_master.hpp"
 #include "cosim/in_memory_bus.hpp"
+#include "cosim/lockstep.hpp"
 #include "cosim/participant.hpp"
 #include "lag_plant.hpp"
 
@@ -25,6 +26,7 @@ struct Recorded {
 
 struct Outcomes {
   RunResult master, sensor, controller;
+  int sensor_acks = 0, controller_acks = 0;  // StepAcks each published
   MasterCounters counters;
   Recorded recorded;
   std::vector<RobotState> states;
@@ -45,6 +47,31 @@ struct Scenario {
     return std::vector<double>{1.0 + 0.5 * (1.0 - p.position[0]), 0.5, 2.0 - p.position[1]};
   };
   int plant_fails_at = -1;
+  // rule 5: the sensor and the controller declare their output cadence (one sample per 10 ms step, the
+  // controller's `controller_latency` after its instant; it then publishes from that step on)
+  bool declare = false;
+  SimTime controller_latency = 0;
+  double controller_declared_hz = 100.0;
+  std::chrono::milliseconds controller_first_step_delay{0};  // the controller's first step takes this long
+};
+
+// Counts the StepAcks a participant publishes.
+class AckPublications final : public Transport {
+ public:
+  AckPublications(std::unique_ptr<Transport> inner, int& count) : inner_(std::move(inner)), count_(count) {}
+  void advertise(Topic topic) override { inner_->advertise(topic); }
+  void subscribe(Topic topic, Handler handler) override { inner_->subscribe(topic, std::move(handler)); }
+  void unsubscribe(Topic topic) override { inner_->unsubscribe(topic); }
+  void publish(const Message& message) override {
+    if (topic_of(message) == Topic::step_ack) ++count_;
+    inner_->publish(message);
+  }
+  bool flush(std::chrono::milliseconds timeout) override { return inner_->flush(timeout); }
+  void close() override { inner_->close(); }
+
+ private:
+  std::unique_ptr<Transport> inner_;
+  int& count_;
 };
 
 ParticipantOptions sensor_options(std::chrono::milliseconds timeout) {
@@ -72,8 +99,11 @@ Outcomes run_scenario(const Scenario& s) {
   testing::LagPlant plant;
   plant.fail_at_advance = s.plant_fails_at;
 
+  const RateGrid every_step(100);
   std::thread sensor([&] {
-    LockstepParticipant p(bus.connect("sensor"), sensor_options(p_timeout));
+    ParticipantOptions o = sensor_options(p_timeout);
+    if (s.declare) o.cadence = output_cadence(CadenceKind::every_instant, every_step, 0);
+    LockstepParticipant p(std::make_unique<AckPublications>(bus.connect("sensor"), out.sensor_acks), o);
     std::uint64_t seq = 0;
     out.sensor = p.run(
         [&](const StepInputs& in, StepOutputs& o) {
@@ -95,7 +125,11 @@ Outcomes run_scenario(const Scenario& s) {
     o.inputs = {DataTopic::pose_measurement};
     o.outputs = {DataTopic::tendon_command};
     o.timeout = p_timeout;
-    LockstepParticipant p(bus.connect("controller"), o);
+    if (s.declare) {
+      o.cadence = output_cadence(CadenceKind::newest_per_step, RateGrid::from_hz(s.controller_declared_hz, "rate"),
+                                 s.controller_latency);
+    }
+    LockstepParticipant p(std::make_unique<AckPublications>(bus.connect("controller"), out.controller_acks), o);
     std::uint64_t k_seen = 0;
     out.controller = p.run(
         [&](const StepInputs& in, StepOutputs& outputs) {
@@ -103,7 +137,8 @@ Outcomes run_scenario(const Scenario& s) {
           out.recorded.step_times.push_back(in.t);
           out.recorded.poses_per_step.push_back(in.poses.size());
           for (const auto& pose : in.poses) out.recorded.poses.push_back(pose);
-          if (in.poses.empty()) return;
+          if (in.step == 0) std::this_thread::sleep_for(s.controller_first_step_delay);
+          if (in.poses.empty() || in.t < s.controller_latency) return;
           TendonCommand c;
           c.tension = s.law(in.poses.back(), in.t);
           outputs.publish(std::move(c));
@@ -167,6 +202,60 @@ TEST(LockstepRun, OutcomeDoesNotDependOnArrivalOrder) {
   }
   EXPECT_EQ(a.recorded.poses_per_step, b.recorded.poses_per_step);
   EXPECT_EQ(a.recorded.poses_per_step, c.recorded.poses_per_step);
+}
+
+// Rule 5: with the sensor and the controller declaring one sample per step, neither publishes a StepAck, and the
+// run is the one with their acks, whatever the arrival order.
+TEST(LockstepRun, DeclaredCadencesGiveTheSameRunWithoutStepAcks) {
+  Scenario s;
+  s.duration = 200'000'000;
+  const Outcomes acked = run_scenario(s);
+  ASSERT_EQ(acked.master.outcome, RunOutcome::finished) << acked.master.message;
+  EXPECT_EQ(acked.sensor_acks, 20);
+  EXPECT_EQ(acked.controller_acks, 20);
+  s.declare = true;
+  for (const std::optional<std::uint64_t> shuffle : {std::optional<std::uint64_t>{}, std::optional<std::uint64_t>{1},
+                                                     std::optional<std::uint64_t>{2}}) {
+    s.shuffle = shuffle;
+    const Outcomes o = run_scenario(s);
+    ASSERT_EQ(o.master.outcome, RunOutcome::finished) << o.master.message;
+    ASSERT_EQ(o.controller.outcome, RunOutcome::finished) << o.controller.message;
+    EXPECT_EQ(o.sensor_acks, 0);
+    EXPECT_EQ(o.controller_acks, 0);
+    ASSERT_EQ(o.states.size(), acked.states.size());
+    for (std::size_t i = 0; i < o.states.size(); ++i) EXPECT_EQ(o.states[i].tip_position, acked.states[i].tip_position);
+    EXPECT_EQ(o.recorded.poses_per_step, acked.recorded.poses_per_step);
+  }
+}
+
+// A declared controller with 30 ms of actuation latency publishes nothing in steps 0-2: there it acks, so that
+// the physics waits for it and it sees every Clock, however slow its first step (without those acks the physics
+// ran ahead and the controller failed with "Clock jumped"); from step 3 on it sends none.
+TEST(LockstepRun, ADeclaredParticipantAcksTheStepsItPublishesNothingIn) {
+  Scenario s;
+  s.duration = 200'000'000;
+  s.declare = true;
+  s.controller_latency = 30'000'000;
+  s.controller_first_step_delay = 50ms;
+  const Outcomes o = run_scenario(s);
+  ASSERT_EQ(o.master.outcome, RunOutcome::finished) << o.master.message;
+  ASSERT_EQ(o.controller.outcome, RunOutcome::finished) << o.controller.message;
+  EXPECT_EQ(o.controller_acks, 3);
+  EXPECT_EQ(o.sensor_acks, 0);
+  EXPECT_EQ(o.counters.commands_received, 17u);
+}
+
+// A participant that publishes other than it declared fails the run, naming the step, the topic and both counts.
+TEST(LockstepRun, ADeclaredCadenceThatIsNotKeptFailsTheRun) {
+  Scenario s;
+  s.declare = true;
+  s.controller_declared_hz = 50.0;  // a command every other step declared, one every step published
+  s.timeout = 2000ms;
+  const Outcomes o = run_scenario(s);
+  EXPECT_EQ(o.controller.outcome, RunOutcome::failed);
+  EXPECT_EQ(o.controller.message, "step 1: published 2 TendonCommand samples in all, but its declared output "
+                                  "cadence makes 1");
+  EXPECT_EQ(o.master.outcome, RunOutcome::failed);
 }
 
 TEST(LockstepRun, StateRateThatDoesNotDivideTheMacroStep) {

@@ -1,7 +1,10 @@
-// The counting rules of the lockstep protocol (cosim/lockstep.hpp, rule 2 and 3).
+// The counting rules of the lockstep protocol (cosim/lockstep.hpp, rules 2, 3 and 5).
 #include "cosim/lockstep.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
 
 namespace softloop::cosim {
 namespace {
@@ -123,7 +126,152 @@ TEST(Lockstep, PhysicsSumsEveryAckOfTheStep) {
   AckTable acks;
   acks["controller"] = ack("controller", 5, kCmd, 5);
   acks["trainer"] = ack("trainer", 4, kCmd, 100);  // stale: ignored
-  EXPECT_EQ(acked_counts(c.roster, acks, 5)[kCmd], 5u);
+  EXPECT_EQ(acked_counts(c.roster, acks, 10'000'000, 5)[kCmd], 5u);
+}
+
+constexpr SimTime kH = 10'000'000;  // [ns] 10 ms macro steps
+
+OutputCadence cadence(CadenceKind kind, double rate_hz, SimTime latency_ns) {
+  return output_cadence(kind, RateGrid::from_hz(rate_hz, "rate"), latency_ns);
+}
+
+// What the participant publishes, simulated step by step as softloop-sensing (every instant, delivered after
+// the latency) and softloop-controller (the newest instant of each step, delivered after the latency) do.
+std::uint64_t simulated_count(CadenceKind kind, double rate_hz, SimTime latency_ns, std::uint64_t k) {
+  const RateGrid grid = RateGrid::from_hz(rate_hz, "rate");
+  std::vector<SimTime> due;  // [ns] when each sample decided by step k is delivered
+  std::int64_t next = 0;
+  for (std::uint64_t j = 0; j <= k; ++j) {
+    const SimTime t_j = static_cast<SimTime>(j) * kH;
+    if (kind == CadenceKind::every_instant) {
+      for (; grid.time_of(next) <= t_j; ++next) due.push_back(grid.time_of(next) + latency_ns);
+    } else if (grid.time_of(next) <= t_j) {
+      const std::int64_t newest = grid.first_at_or_after(t_j + 1) - 1;
+      due.push_back(grid.time_of(newest) + latency_ns);
+      next = newest + 1;
+    }
+  }
+  const SimTime t_k = static_cast<SimTime>(k) * kH;
+  return static_cast<std::uint64_t>(std::ranges::count_if(due, [&](SimTime d) { return d <= t_k; }));
+}
+
+TEST(Lockstep, DeclaredCountsAreWhatTheParticipantPublishes) {
+  for (const CadenceKind kind : {CadenceKind::every_instant, CadenceKind::newest_per_step}) {
+    for (const double rate : {100.0, 50.0, 30.0, 300.0, 1000.0, 33.25}) {
+      for (const SimTime latency : {SimTime{0}, SimTime{15'000'000}, SimTime{20'000'000}, SimTime{3}}) {
+        for (std::uint64_t k = 0; k < 60; ++k) {
+          ASSERT_EQ(declared_count(cadence(kind, rate, latency), kH, k), simulated_count(kind, rate, latency, k))
+              << "kind " << static_cast<int>(kind) << ", " << rate << " Hz, latency " << latency << " ns, step " << k;
+        }
+      }
+    }
+  }
+  // the two kinds differ above 1/h only: 1 kHz is 10 poses per step, but one command
+  EXPECT_EQ(declared_count(cadence(CadenceKind::every_instant, 1000.0, 0), kH, 2), 21u);
+  EXPECT_EQ(declared_count(cadence(CadenceKind::newest_per_step, 1000.0, 0), kH, 2), 3u);
+  EXPECT_EQ(declared_count(cadence(CadenceKind::every_instant, 100.0, 20'000'000), kH, 1), 0u);  // not yet due
+  EXPECT_EQ(declared_count(OutputCadence{}, kH, 7), 0u);
+}
+
+TEST(Lockstep, InvalidCadencesAreNamedAndCountNothing) {
+  EXPECT_FALSE(cadence_problem(OutputCadence{}));
+  EXPECT_FALSE(cadence_problem(cadence(CadenceKind::every_instant, 100.0, 0)));
+  const auto problem = [](OutputCadence c) { return cadence_problem(c).value_or(""); };
+  EXPECT_EQ(problem({CadenceKind::every_instant, 0, 1, 0}), "rate_numerator 0, must be > 0");
+  EXPECT_EQ(problem({CadenceKind::every_instant, 100, -1, 0}), "rate_denominator -1, must be > 0");
+  EXPECT_EQ(problem({CadenceKind::every_instant, 100, 1, -5}), "latency_ns -5, must be >= 0");
+  EXPECT_EQ(problem({static_cast<CadenceKind>(7), 100, 1, 0}), "kind 7, not a CadenceKind");
+  EXPECT_EQ(problem({CadenceKind::every_instant, 2'000'000'000, 1, 0}), "rate 2000000000/1 Hz, must be < 1e9 Hz");
+  EXPECT_EQ(declared_count({CadenceKind::every_instant, 0, 1, 0}, kH, 5), 0u);
+  EXPECT_EQ(declared_count(cadence(CadenceKind::every_instant, 100.0, 0), 0, 5), 0u);  // h = 0 from a bad Clock
+  EXPECT_GT(declared_count(cadence(CadenceKind::every_instant, 100.0, 0), INT64_MAX, UINT64_MAX), 0u);  // no overflow
+}
+
+// The demo's tracking roster: planner (stage 0, RobotState and poses -> Setpoint), sensing (1), controller (2).
+Clock tracking_clock(std::uint64_t k, bool sensing_declares, bool controller_declares) {
+  Clock c;
+  c.step = k;
+  c.step_ns = kH;
+  c.state_count = k + 1;
+  c.roster = {{"planner", 0, kStateIn | kPoseOut, mask_of(DataTopic::setpoint), {}},
+              {"sensing", 1, kStateIn, kPoseOut, {}},
+              {"controller", 2, kControllerIn, kCommandOut, {}}};
+  if (sensing_declares) c.roster[1].cadence = cadence(CadenceKind::every_instant, 100.0, 0);
+  if (controller_declares) c.roster[2].cadence = cadence(CadenceKind::newest_per_step, 100.0, 0);
+  c.roster[1].counts[kPose] = k;  // by the end of step k-1
+  c.roster[2].counts[kCmd] = k;
+  return c;
+}
+
+TEST(Lockstep, ADeclaredUpstreamIsCountedWithoutItsAck) {
+  const Clock c = tracking_clock(5, true, false);
+  const AckTable none;
+  EXPECT_EQ(missing_acks(c, none, 2, kControllerIn, kCommandOut), std::vector<std::string>{"planner"});
+  EXPECT_EQ(required_counts(c, none, 2, kControllerIn, kCommandOut)[kPose], 6u);  // sensing's poses of steps 0..5
+  // its ack, if it came, changes nothing: the declaration counts
+  AckTable acks;
+  acks["sensing"] = ack("sensing", 5, kPose, 6);
+  EXPECT_EQ(required_counts(c, acks, 2, kControllerIn, kCommandOut)[kPose], 6u);
+  // the physics needs neither: sensing's poses are the controller's input, and the controller acks
+  EXPECT_EQ(missing_acks(c, none), (std::vector<std::string>{"planner", "controller"}));
+  EXPECT_FALSE(acks_needed(c.roster, 1, kH, 5));
+  EXPECT_TRUE(acks_needed(c.roster, 0, kH, 5));  // the controller waits for the planner's
+}
+
+TEST(Lockstep, TheDemosSensingAndControllerSendNoAcks) {
+  const Clock c = tracking_clock(5, true, true);
+  const AckTable none;
+  EXPECT_EQ(missing_acks(c, none), std::vector<std::string>{"planner"});  // the planner's Setpoints are not declared
+  EXPECT_EQ(acked_counts(c.roster, none, kH, 5)[kCmd], 6u);  // the controller's commands of steps 0..5
+  EXPECT_FALSE(acks_needed(c.roster, 1, kH, 5));
+  EXPECT_FALSE(acks_needed(c.roster, 2, kH, 5));
+  EXPECT_TRUE(acks_needed(c.roster, 0, kH, 5));
+  const std::vector<TopicCounts> counts = step_counts(c.roster, none, kH, 5);
+  EXPECT_EQ(counts[1][kPose], 6u);
+  EXPECT_EQ(counts[2][kCmd], 6u);
+  EXPECT_EQ(counts[0][static_cast<std::size_t>(DataTopic::setpoint)], 0u);  // no ack yet, not declared
+}
+
+TEST(Lockstep, ADeclaredParticipantThatNobodyDownstreamAcksForIsWaitedFor) {
+  // sensing alone: the physics learns that its step ended only from its StepAck
+  Clock c = tracking_clock(5, true, true);
+  c.roster.erase(c.roster.begin() + 2);
+  EXPECT_EQ(missing_acks(c, AckTable{}), (std::vector<std::string>{"planner", "sensing"}));
+  EXPECT_TRUE(acks_needed(c.roster, 1, kH, 5));
+  // with the declared controller back, its commands, which wait for the poses, tell the physics
+  EXPECT_EQ(missing_acks(tracking_clock(5, true, true), AckTable{}), std::vector<std::string>{"planner"});
+}
+
+TEST(Lockstep, ADeclaredParticipantAcksTheStepsInWhichItPublishesNothing) {
+  // a controller with 30 ms of actuation latency publishes its first command at step 3: before that the physics
+  // would not wait for it, and it could fall behind by a Clock, so it acks steps 0, 1 and 2
+  Clock c = tracking_clock(0, true, true);
+  c.roster[2].cadence.latency_ns = 30'000'000;
+  for (std::uint64_t k = 0; k < 6; ++k) {
+    c.step = k;
+    EXPECT_EQ(acks_needed(c.roster, 2, kH, k), k < 3) << "step " << k;
+    EXPECT_EQ(master_needs_ack(c.roster, 2, kH, k), k < 3) << "step " << k;
+    EXPECT_FALSE(acks_needed(c.roster, 1, kH, k)) << "step " << k;  // the controller waited for its poses
+  }
+  // a sensor at 50 Hz publishes every other step: it acks the others
+  c.roster[2].cadence.latency_ns = 0;
+  c.roster[1].cadence = cadence(CadenceKind::every_instant, 50.0, 0);
+  EXPECT_FALSE(acks_needed(c.roster, 1, kH, 4));
+  EXPECT_TRUE(acks_needed(c.roster, 1, kH, 5));
+}
+
+TEST(Lockstep, ADeclaredUpstreamThatReadsASharedOutputStillAcks) {
+  // the planner reads poses that sensing and a replayer both publish: sensing must wait until the planner has
+  // acted, declared or not (rule 2's order)
+  Clock c = tracking_clock(5, false, false);
+  c.roster[0].cadence = cadence(CadenceKind::every_instant, 100.0, 0);
+  c.roster.push_back(RosterEntry{"replayer", 3, 0, kPoseOut, {}});
+  const TopicMask shared = shared_outputs(c.roster);
+  EXPECT_TRUE(needs_ack(c.roster[0], 1, kStateIn, kPoseOut, shared));
+  EXPECT_EQ(missing_acks(c, AckTable{}, 1, kStateIn, kPoseOut), std::vector<std::string>{"planner"});
+  // the controller reads the planner's Setpoints only: counted from the declaration
+  EXPECT_FALSE(needs_ack(c.roster[0], 2, kControllerIn, kCommandOut, shared));
+  EXPECT_TRUE(acks_needed(c.roster, 0, kH, 5));
 }
 
 TEST(Lockstep, DescribesTheRoster) {

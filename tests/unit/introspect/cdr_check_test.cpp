@@ -162,7 +162,7 @@ TEST(CdrCheck, NamesTheMemberWhereTheBytesStop) {
   // a count the bytes left cannot hold is refused before its elements are walked
   auto roster = bytes;
   roster.resize(roster.size() - 100);
-  EXPECT_NE(cdr_fault(d, roster.data(), roster.size())->find("member roster: 2 elements of at least 50 bytes"),
+  EXPECT_NE(cdr_fault(d, roster.data(), roster.size())->find("member roster: 2 elements of at least 75 bytes"),
             std::string::npos);
   EXPECT_EQ(cdr_fault(d, bytes.data(), 3), "3 bytes: no 4-byte encapsulation header");
   bytes[1] = 9;

@@ -147,7 +147,8 @@ TEST(TypeDescription, NestedStructsAndSequencesOfStructs) {
   // Fast DDS names a nested type by its unqualified name in the DynamicType it builds from a TypeObject
   EXPECT_NE(to_idl(d).find("sequence<RosterEntry, 16> roster;"), std::string::npos) << to_idl(d);
   EXPECT_NE(to_idl(d).find("struct RosterEntry {\n  string<32> name;\n  int16 stage;\n  uint16 inputs;\n  "
-                           "uint16 outputs;\n  uint64 counts[5];\n};"),
+                           "uint16 outputs;\n  uint64 counts[5];\n  octet cadence_kind;\n  int64 cadence_rate_numerator;\n  "
+                           "int64 cadence_rate_denominator;\n  int64 cadence_latency_ns;\n};"),
             std::string::npos)
       << to_idl(d);
   msg::Clock c;
@@ -161,7 +162,9 @@ TEST(TypeDescription, NestedStructsAndSequencesOfStructs) {
   c.roster({e});
   SampleDecoder decoder(d);
   const auto out = decoder.decode(serialized<msg::ClockPubSubType>(c));
-  EXPECT_EQ(field(out, "roster"), "[{\"name\":\"sensing\",\"stage\":1,\"inputs\":1,\"outputs\":2,\"counts\":[1,2,3,4,5]}]");
+  EXPECT_EQ(field(out, "roster"), "[{\"name\":\"sensing\",\"stage\":1,\"inputs\":1,\"outputs\":2,\"counts\":[1,2,3,4,5],"
+                                  "\"cadence_kind\":0,\"cadence_rate_numerator\":0,\"cadence_rate_denominator\":0,"
+                                  "\"cadence_latency_ns\":0}]");
 }
 
 TEST(TypeDescription, TruncatedBytesAreRefusedNotCrashed) {
