@@ -14,6 +14,7 @@
 #include "control/inverse_laws.hpp"
 #include "cosim/clock_master.hpp"
 #include "cosim/in_memory_bus.hpp"
+#include "cosim/lockstep.hpp"
 #include "cosim/participant.hpp"
 #include "planner/planner_node.hpp"
 
@@ -68,6 +69,8 @@ Result run(control::Mode mode, double duration_s) {
     o.stage = 1;
     o.inputs = {cosim::DataTopic::robot_state};
     o.outputs = {cosim::DataTopic::pose_measurement};
+    // one pose per 100 Hz state, declared as softloop-sensing declares (cosim/lockstep.hpp, rule 5)
+    o.cadence = cosim::output_cadence(cosim::CadenceKind::every_instant, cosim::RateGrid(100), 0);
     cosim::LockstepParticipant p(bus.connect("sensing"), o);
     std::uint64_t seq = 0;
     r.sensor = p.run(
@@ -88,7 +91,9 @@ Result run(control::Mode mode, double duration_s) {
                       nullptr);
   });
   std::thread controller([&] {
-    cosim::LockstepParticipant p(bus.connect("controller"), control::ControllerNode::participant_options("arm0"));
+    cosim::ParticipantOptions o = control::ControllerNode::participant_options("arm0");
+    o.cadence = controller_node.cadence();  // as softloop-controller declares it: checked after every step
+    cosim::LockstepParticipant p(bus.connect("controller"), o);
     r.controller = p.run(
         [&](const cosim::StepInputs& in, cosim::StepOutputs& out) { controller_node.on_step(in, out); }, nullptr);
   });

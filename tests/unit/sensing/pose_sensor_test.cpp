@@ -161,6 +161,37 @@ TEST(PoseSensor, JitterStaysWithinBoundsAndInOrder) {
   EXPECT_GT(max_extra, 10'000'000);  // the jitter is really there
 }
 
+// The cadence the sensor declares to the lockstep (cosim/lockstep.hpp, rule 5) is what it delivers, step by step,
+// with a state per 10 ms step as the physics sends; with drops or jitter it declares nothing.
+TEST(PoseSensor, DeclaredCadenceIsWhatItDelivers) {
+  constexpr SimTime h = 10'000'000;
+  for (const double rate : {100.0, 50.0, 1000.0, 33.25, 300.0}) {
+    for (const SimTime latency : {SimTime{0}, SimTime{15'000'000}, SimTime{20'000'000}}) {
+      SensorOptions o;
+      o.rate_hz = rate;
+      o.latency_ns = latency;
+      o.noise_sigma = 0.001;
+      PoseSensor sensor(o);
+      ASSERT_EQ(sensor.cadence().kind, cosim::CadenceKind::every_instant);
+      std::vector<PoseMeasurement> out;
+      for (std::uint64_t k = 0; k < 80; ++k) {
+        RobotState s;
+        s.sim_time_ns = static_cast<SimTime>(k) * h;
+        sensor.on_state(s);
+        sensor.advance_to(s.sim_time_ns, out);
+        ASSERT_EQ(out.size(), cosim::declared_count(sensor.cadence(), h, k))
+            << rate << " Hz, latency " << latency << " ns, step " << k;
+      }
+    }
+  }
+  SensorOptions drops;
+  drops.drop_probability = 0.1;
+  EXPECT_FALSE(PoseSensor(drops).cadence().declared());
+  SensorOptions jitter;
+  jitter.jitter_ns = 1'000'000;
+  EXPECT_FALSE(PoseSensor(jitter).cadence().declared());
+}
+
 TEST(PoseSensor, RejectsBadOptionsNamingThem) {
   const auto expect_bad = [](SensorOptions o, const std::string& fragment) {
     try {
