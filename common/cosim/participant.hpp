@@ -21,7 +21,8 @@
 // stage, inputs and outputs), then per Clock(k) of the physics: [lockstep] waits for the StepAcks of its
 // upstream and until every input of step k is in (see cosim/lockstep.hpp),
 // calls on_step with every input stamped <= t_k that it has not seen yet, publishes what on_step published,
-// then StepAck(k) with the cumulative counts (the caller never counts). In real-time mode (Clock.lockstep
+// then StepAck(k) with the cumulative counts (the caller never counts), unless it declared its output cadence and
+// nobody needs that StepAck (rule 5; then it checks that it published what it declared). In real-time mode (Clock.lockstep
 // false) it acts on the newest Clock, without acks: it waits for its upstream's samples stamped t_k that are due
 // (cosim/input_cadence.hpp), for at most half a step of wall time, then acts on whatever has arrived.
 //
