@@ -277,7 +277,8 @@ RunResult ClockMaster::finish() {
   return {RunOutcome::finished, "", counters_.steps};
 }
 
-// Lockstep: every participant's StepAck of step k, and every TendonCommand those acks announce => roster_ counts
+// Lockstep: the StepAcks of step k the physics needs (rules 3, 5), and every TendonCommand the acks and the declared
+// cadences announce => roster_ counts
 std::optional<RunResult> ClockMaster::await_step(const Clock& clock, const std::function<bool()>& stop_requested) {
   const std::uint64_t k = clock.step;
   const auto t0 = steady_clock::now();
@@ -293,7 +294,7 @@ std::optional<RunResult> ClockMaster::await_step(const Clock& clock, const std::
     if (failure) return true;
     no_ack = missing_acks(clock, inbox_.acks);
     if (!no_ack.empty()) return false;
-    required = acked_counts(roster_, inbox_.acks, options_.step_ns, k)[static_cast<std::size_t>(DataTopic::tendon_command)];
+    required = step_totals(roster_, inbox_.acks, options_.step_ns, k)[static_cast<std::size_t>(DataTopic::tendon_command)];
     received = inbox_.received[static_cast<std::size_t>(DataTopic::tendon_command)];
     return received >= required;
   };

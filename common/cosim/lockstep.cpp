@@ -40,8 +40,9 @@ std::optional<std::string> cadence_problem(const OutputCadence& c) {
   if (c.rate_denominator > kNanosecondsPerSecond) {
     return "rate_denominator " + std::to_string(c.rate_denominator) + ", must be <= 1e9";
   }
-  if (c.rate_numerator / c.rate_denominator >= kNanosecondsPerSecond) {
-    return "rate " + std::to_string(c.rate_numerator) + "/" + std::to_string(c.rate_denominator) + " Hz, must be < 1e9 Hz";
+  if (c.rate_numerator / c.rate_denominator > kNanosecondsPerSecond ||
+      (c.rate_numerator / c.rate_denominator == kNanosecondsPerSecond && c.rate_numerator % c.rate_denominator != 0)) {
+    return "rate " + std::to_string(c.rate_numerator) + "/" + std::to_string(c.rate_denominator) + " Hz, must be <= 1e9 Hz";
   }
   if (c.latency_ns < 0) return "latency_ns " + std::to_string(c.latency_ns) + ", must be >= 0";
   return std::nullopt;
@@ -120,10 +121,9 @@ TopicCounts required_counts(const Clock& clock, const AckTable& acks, std::int16
   for (const RosterEntry& q : clock.roster) {
     TopicCounts c = q.counts;
     if (is_upstream(q, stage, inputs, outputs, shared)) {
-      const auto it = acks.find(q.name);
       if (q.cadence.declared()) {
         c = declared_counts(q, clock.step_ns, clock.step);  // rule 5
-      } else if (it != acks.end() && it->second.step == clock.step) {
+      } else if (const auto it = acks.find(q.name); it != acks.end() && it->second.step == clock.step) {
         c = it->second.counts;
       }
     }
@@ -165,17 +165,16 @@ std::vector<TopicCounts> step_counts(const std::vector<RosterEntry>& roster, con
   std::vector<TopicCounts> counts(roster.size(), TopicCounts{});
   for (std::size_t i = 0; i < roster.size(); ++i) {
     const RosterEntry& q = roster[i];
-    const auto it = acks.find(q.name);
     if (q.cadence.declared()) {
       counts[i] = declared_counts(q, h, step);
-    } else if (it != acks.end() && it->second.step == step) {
+    } else if (const auto it = acks.find(q.name); it != acks.end() && it->second.step == step) {
       counts[i] = it->second.counts;
     }
   }
   return counts;
 }
 
-TopicCounts acked_counts(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h, std::uint64_t step) {
+TopicCounts step_totals(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h, std::uint64_t step) {
   TopicCounts sum{};
   for (const TopicCounts& c : step_counts(roster, acks, h, step)) {
     for (std::size_t x = 0; x < kDataTopicCount; ++x) sum[x] += c[x];

@@ -13,16 +13,17 @@
 //     the other lower stages, which can neither change nor see what p does in step k. It then waits until it
 //     has received, per subscribed data topic X,
 //         required[X] = clock.state_count (X = RobotState) + sum over roster q of c_q[X],
-//         c_q = StepAck_q(k).counts     if q is upstream of p (q acted before us in step k),
+//         c_q = StepAck_q(k).counts     if q is upstream of p (q acted before us in step k; rule 5: or its
+//                                       declared counts, without its StepAck),
 //         c_q = clock.roster[q].counts  otherwise         (q's output up to step k-1).
 //     DDS orders samples only per writer; counting makes the inputs of every step exactly the same set in
 //     every run, whatever the arrival order. It then acts on every input stamped <= t_k among the first
 //     required[X] samples received of each topic X (a later sample is output of a step p must not see yet, which
 //     a topic's only writer may already have sent), publishes its outputs stamped <= t_k, and publishes
-//     StepAck(k, its cumulative counts).
-//  3. physics waits for StepAck(k) from the whole roster and for sum_q StepAck_q(k).counts[TendonCommand]
+//     StepAck(k, its cumulative counts) (rule 5: if anyone needs it).
+//  3. physics waits for StepAck(k) from the whole roster (rule 5: but the covered) and for sum_q c_q[TendonCommand]
 //     commands, applies the latest valid command stamped <= t_k, integrates [t_k, t_{k+1}], publishes the
-//     RobotStates due in (t_k, t_{k+1}], then Clock(k+1) with the roster counts of StepAck(k). A command stamped
+//     RobotStates due in (t_k, t_{k+1}], then Clock(k+1) with the roster counts c_q of step k. A command stamped
 //     inside (t_k, t_{k+1}) (published ahead: StepOutputs::publish_at, motor babbling) takes effect at its stamp:
 //     the integration is split there.
 //  4. No progress for longer than the wall-clock timeout -> the waiting side fails, naming what it waits for.
@@ -105,7 +106,7 @@ const RosterEntry* find_in_roster(const Clock& clock, const std::string& name);
 std::vector<TopicCounts> step_counts(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h,
                                      std::uint64_t step);
 // Sums step_counts over the roster.
-TopicCounts acked_counts(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h, std::uint64_t step);
+TopicCounts step_totals(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h, std::uint64_t step);
 
 // The number of messages in the longest chain a macro step waits for (rules 2-3): Clock(k) to a participant
 // without upstream, a StepAck from each participant to the next one downstream, the last one's StepAck to the

@@ -83,7 +83,7 @@ struct ModelUpdate {
 };
 
 // What a participant publishes on each of its outputs, declared in its Status before the run (rule 5 of
-// cosim/lockstep.hpp; idl/softloop.idl OutputCadence): one sample per instant t_n of a rate grid
+// cosim/lockstep.hpp; the cadence_* fields of idl/softloop.idl): one sample per instant t_n of a rate grid
 // (RateGrid(rate_numerator, rate_denominator)), published at the first step t_k >= t_n + latency_ns.
 enum class CadenceKind : std::uint8_t {
   none = 0,         // not declared: its StepAcks carry its counts

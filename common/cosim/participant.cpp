@@ -327,6 +327,7 @@ std::optional<RunResult> LockstepParticipant::check_clock(const Clock& clock) {
                 steps_);
   }
   if (!started_ && clock.step != 0) return fail("joined a lockstep run already at step " + std::to_string(clock.step), steps_);
+  if (clock.step_ns <= 0) return fail("a lockstep Clock with step_ns " + std::to_string(clock.step_ns), steps_);
   for (const RosterEntry& q : clock.roster) {
     if (const auto problem = cadence_problem(q.cadence)) {
       return fail("the Clock's roster gives " + q.name + " an invalid output cadence: " + *problem, steps_);
@@ -511,7 +512,8 @@ std::optional<RunResult> LockstepParticipant::check_cadence(const Clock& clock) 
 std::optional<RunResult> LockstepParticipant::acknowledge(const Clock& clock) {
   if (!clock.lockstep) return std::nullopt;
   const auto me = std::ranges::find(clock.roster, options_.name, &RosterEntry::name);  // there: check_clock
-  if (!acks_needed(clock.roster, static_cast<std::size_t>(me - clock.roster.begin()), clock.step_ns, clock.step)) {
+  if (me != clock.roster.end() &&
+      !acks_needed(clock.roster, static_cast<std::size_t>(me - clock.roster.begin()), clock.step_ns, clock.step)) {
     return std::nullopt;
   }
   StepAck ack;

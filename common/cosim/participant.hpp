@@ -22,7 +22,8 @@
 // upstream and until every input of step k is in (see cosim/lockstep.hpp),
 // calls on_step with every input stamped <= t_k that it has not seen yet, publishes what on_step published,
 // then StepAck(k) with the cumulative counts (the caller never counts), unless it declared its output cadence and
-// nobody needs that StepAck (rule 5; then it checks that it published what it declared). In real-time mode (Clock.lockstep
+// nobody needs that StepAck (rule 5). A declared cadence is checked after every step: publishing other than it
+// declared fails the run. In real-time mode (Clock.lockstep
 // false) it acts on the newest Clock, without acks: it waits for its upstream's samples stamped t_k that are due
 // (cosim/input_cadence.hpp), for at most half a step of wall time, then acts on whatever has arrived.
 //

@@ -100,7 +100,6 @@ cosim::OutputCadence cadence_from_idl(const Idl& m) {
 }
 }  // namespace
 
-
 msg::Clock to_idl(const cosim::Clock& m) {
   msg::Clock o;
   o.robot_id(bounded(m.robot_id, kName, "Clock", "robot_id"));

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cosim/lockstep.hpp"
+
 namespace softloop::sensing {
 
 void validate(const SensorOptions& o) {

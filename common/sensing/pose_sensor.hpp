@@ -14,7 +14,6 @@
 #include <vector>
 
 #include "cosim/delay_line.hpp"
-#include "cosim/lockstep.hpp"
 #include "cosim/messages.hpp"
 #include "random/random.hpp"
 #include "cosim/time.hpp"

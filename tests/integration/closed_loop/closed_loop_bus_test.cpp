@@ -43,7 +43,7 @@ struct Result {
   control::Counters counters;
 };
 
-Result run(control::Mode mode, double duration_s) {
+Result run(control::Mode mode, double duration_s, double controller_hz = 100.0, double latency_s = 0.0) {
   cosim::InMemoryBus bus;
   Result r;
   std::vector<Eigen::Vector3d> pts;
@@ -60,6 +60,8 @@ Result run(control::Mode mode, double duration_s) {
   planner::PlannerNode planner_node(planner::Workspace(pts), po, &tracking);
   control::ControllerNodeOptions co;
   co.control.mode = mode;
+  co.rate_hz = controller_hz;
+  co.latency_ns = cosim::from_seconds(latency_s, "latency");
   control::ControllerNode controller_node(std::make_shared<control::InverseLaw>(control::LawKind::paper,
                                                                              std::make_shared<LagInverse>(0.01), 0.0),
                                           {Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(3.0)}, co);
@@ -142,6 +144,18 @@ TEST(ClosedLoopBus, ExactInverseTracksWithinOneSetpointStep) {
   EXPECT_GT(r.counters.control, 200);
   // x(t_k) = x_d(t_{k-1}) unless a tension saturates; consecutive setpoints are <= 0.05 m apart
   EXPECT_LE(max_error(r.tracking), 0.05 + 1e-9);
+}
+
+// The real ControllerNode publishes what it declares (cosim/lockstep.hpp, rule 5: a difference fails the run) at
+// control rates below, at and above 1/h and with actuation latencies of one and a half and three steps.
+TEST(ClosedLoopBus, TheControllerPublishesWhatItDeclares) {
+  for (const double hz : {50.0, 100.0, 300.0}) {
+    for (const double latency : {0.0, 0.015, 0.03}) {
+      const Result r = run(control::Mode::closed, 0.5, hz, latency);
+      ASSERT_EQ(r.controller.outcome, cosim::RunOutcome::finished) << hz << " Hz, " << latency << " s: " << r.controller.message;
+      ASSERT_EQ(r.master.outcome, cosim::RunOutcome::finished) << hz << " Hz, " << latency << " s: " << r.master.message;
+    }
+  }
 }
 
 TEST(ClosedLoopBus, OpenLoopWithAnExactModelTracksToo) {

@@ -126,7 +126,7 @@ TEST(Lockstep, PhysicsSumsEveryAckOfTheStep) {
   AckTable acks;
   acks["controller"] = ack("controller", 5, kCmd, 5);
   acks["trainer"] = ack("trainer", 4, kCmd, 100);  // stale: ignored
-  EXPECT_EQ(acked_counts(c.roster, acks, 10'000'000, 5)[kCmd], 5u);
+  EXPECT_EQ(step_totals(c.roster, acks, 10'000'000, 5)[kCmd], 5u);
 }
 
 constexpr SimTime kH = 10'000'000;  // [ns] 10 ms macro steps
@@ -181,10 +181,12 @@ TEST(Lockstep, InvalidCadencesAreNamedAndCountNothing) {
   EXPECT_EQ(problem({CadenceKind::every_instant, 100, -1, 0}), "rate_denominator -1, must be > 0");
   EXPECT_EQ(problem({CadenceKind::every_instant, 100, 1, -5}), "latency_ns -5, must be >= 0");
   EXPECT_EQ(problem({static_cast<CadenceKind>(7), 100, 1, 0}), "kind 7, not a CadenceKind");
-  EXPECT_EQ(problem({CadenceKind::every_instant, 2'000'000'000, 1, 0}), "rate 2000000000/1 Hz, must be < 1e9 Hz");
+  EXPECT_EQ(problem({CadenceKind::every_instant, 2'000'000'000, 1, 0}), "rate 2000000000/1 Hz, must be <= 1e9 Hz");
+  EXPECT_FALSE(cadence_problem(cadence(CadenceKind::every_instant, 1e9, 0)));  // RateGrid::from_hz's largest rate
   EXPECT_EQ(declared_count({CadenceKind::every_instant, 0, 1, 0}, kH, 5), 0u);
   EXPECT_EQ(declared_count(cadence(CadenceKind::every_instant, 100.0, 0), 0, 5), 0u);  // h = 0 from a bad Clock
   EXPECT_GT(declared_count(cadence(CadenceKind::every_instant, 100.0, 0), INT64_MAX, UINT64_MAX), 0u);  // no overflow
+  (void)declared_count(cadence(CadenceKind::newest_per_step, 1e9, 0), INT64_MAX, UINT64_MAX);  // nor UB (sanitizers)
 }
 
 // The demo's tracking roster: planner (stage 0, RobotState and poses -> Setpoint), sensing (1), controller (2).
@@ -222,7 +224,7 @@ TEST(Lockstep, TheDemosSensingAndControllerSendNoAcks) {
   const Clock c = tracking_clock(5, true, true);
   const AckTable none;
   EXPECT_EQ(missing_acks(c, none), std::vector<std::string>{"planner"});  // the planner's Setpoints are not declared
-  EXPECT_EQ(acked_counts(c.roster, none, kH, 5)[kCmd], 6u);  // the controller's commands of steps 0..5
+  EXPECT_EQ(step_totals(c.roster, none, kH, 5)[kCmd], 6u);  // the controller's commands of steps 0..5
   EXPECT_FALSE(acks_needed(c.roster, 1, kH, 5));
   EXPECT_FALSE(acks_needed(c.roster, 2, kH, 5));
   EXPECT_TRUE(acks_needed(c.roster, 0, kH, 5));

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cosim/lockstep.hpp"
+
 namespace softloop::sensing {
 namespace {
 
