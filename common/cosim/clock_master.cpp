@@ -139,11 +139,27 @@ void ClockMaster::publish_state(Plant& plant, SimTime t, const PlantStep& step) 
   if (options_.on_state) options_.on_state(state_);
 }
 
+// Lockstep: the TendonCommands received from roster participants. A command from elsewhere (softloop-cmd not
+// among --participants) is applied, with a warning, but does not count: the count the physics waits for is the
+// roster's (rules 3, 5), which a stray sample must not make complete before a declared controller's command.
+// Every received command is looked at once, in arrival order, while it is still queued (here or in
+// apply_commands, which takes them off the queue).
+std::uint64_t ClockMaster::roster_commands_received() {
+  for (const Received& r : inbox_.data[static_cast<std::size_t>(DataTopic::tendon_command)]) {
+    if (r.n < commands_scanned_) continue;
+    commands_scanned_ = r.n + 1;
+    const std::string& source = std::get<TendonCommand>(r.message).source;
+    if (std::ranges::none_of(roster_, [&](const RosterEntry& e) { return e.name == source; })) ++commands_off_roster_;
+  }
+  return inbox_.received[static_cast<std::size_t>(DataTopic::tendon_command)] - commands_off_roster_;
+}
+
 // The latest valid command stamped <= t wins (zero-order hold); ties in time go to the greater source name.
 void ClockMaster::apply_commands(Plant& plant, SimTime t) {
   std::vector<TendonCommand> commands;
   {
     std::lock_guard lock(inbox_.mutex);
+    if (lockstep_) roster_commands_received();  // before they leave the queue
     auto& q = inbox_.data[static_cast<std::size_t>(DataTopic::tendon_command)];
     for (auto it = q.begin(); it != q.end();) {
       auto& c = std::get<TendonCommand>(it->message);
@@ -231,7 +247,7 @@ std::optional<RunResult> ClockMaster::await_roster(const std::function<bool()>& 
       const Status& s = inbox_.statuses.at(n);
       roster_.push_back({n, s.stage, s.inputs, s.outputs, {}, s.cadence});
       if (const auto problem = cadence_problem(s.cadence)) {
-        failure = n + " declares an invalid output cadence (Status.cadence): " + *problem;
+        failure = n + " declares an invalid output cadence (Status.cadence_*): " + *problem;
       }
     }
   }
@@ -295,7 +311,7 @@ std::optional<RunResult> ClockMaster::await_step(const Clock& clock, const std::
     no_ack = missing_acks(clock, inbox_.acks);
     if (!no_ack.empty()) return false;
     required = step_totals(roster_, inbox_.acks, options_.step_ns, k)[static_cast<std::size_t>(DataTopic::tendon_command)];
-    received = inbox_.received[static_cast<std::size_t>(DataTopic::tendon_command)];
+    received = roster_commands_received();
     return received >= required;
   };
   switch (wait_on(inbox_, step_complete, steady_clock::now() + options_.timeout, options_.heartbeat,

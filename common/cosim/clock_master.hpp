@@ -103,6 +103,7 @@ class ClockMaster {
   RunResult refuse(std::string message);
   RunResult stop(std::uint64_t step);
   std::optional<std::string> roster_failure() const;  // requires inbox_.mutex
+  std::uint64_t roster_commands_received();           // requires inbox_.mutex
 
   // The stages of run(), in order. Each returns the run's result when the run ends there.
   std::optional<RunResult> await_roster(const std::function<bool()>& stop_requested);
@@ -127,6 +128,8 @@ class ClockMaster {
   RateLimitedLog late_step_log_;
   LoopLatency latency_;
   std::vector<std::string> warned_sources_;
+  std::uint64_t commands_scanned_ = 0;       // [-] TendonCommands received and looked at by roster_commands_received
+  std::uint64_t commands_off_roster_ = 0;    // [-] of them, from a source not in the roster
   // the run in progress
   bool lockstep_ = true;
   ParticipantState run_state_ = ParticipantState::joining;

@@ -53,6 +53,7 @@ struct Scenario {
   SimTime controller_latency = 0;
   double controller_declared_hz = 100.0;
   std::chrono::milliseconds controller_first_step_delay{0};  // the controller's first step takes this long
+  int stray_command_at = -1;  // at this step a writer outside the roster publishes a TendonCommand
 };
 
 // Counts the StepAcks a participant publishes.
@@ -100,6 +101,8 @@ Outcomes run_scenario(const Scenario& s) {
   plant.fail_at_advance = s.plant_fails_at;
 
   const RateGrid every_step(100);
+  std::unique_ptr<Transport> stray = bus.connect("stray");  // a softloop-cmd not among the participants
+  stray->advertise(Topic::tendon_command);
   std::thread sensor([&] {
     ParticipantOptions o = sensor_options(p_timeout);
     if (s.declare) o.cadence = output_cadence(CadenceKind::every_instant, every_step, 0);
@@ -138,6 +141,14 @@ Outcomes run_scenario(const Scenario& s) {
           out.recorded.poses_per_step.push_back(in.poses.size());
           for (const auto& pose : in.poses) out.recorded.poses.push_back(pose);
           if (in.step == 0) std::this_thread::sleep_for(s.controller_first_step_delay);
+          if (static_cast<int>(in.step) == s.stray_command_at) {
+            TendonCommand c;
+            c.robot_id = "arm0";
+            c.source = "stray";
+            c.sim_time_ns = in.t;
+            c.tension = {1.0, 1.0, 1.0};
+            stray->publish(Message(std::move(c)));
+          }
           if (in.poses.empty() || in.t < s.controller_latency) return;
           TendonCommand c;
           c.tension = s.law(in.poses.back(), in.t);
@@ -243,6 +254,22 @@ TEST(LockstepRun, ADeclaredParticipantAcksTheStepsItPublishesNothingIn) {
   EXPECT_EQ(o.controller_acks, 3);
   EXPECT_EQ(o.sensor_acks, 0);
   EXPECT_EQ(o.counters.commands_received, 17u);
+}
+
+// A TendonCommand from a writer outside the roster is applied (with a warning) but not counted: it must not make
+// the count the physics waits for complete before the declared controller's command, or the physics would run a
+// step ahead and the controller miss a Clock.
+TEST(LockstepRun, ACommandFromOutsideTheRosterDoesNotCountForADeclaredController) {
+  Scenario s;
+  s.duration = 200'000'000;
+  s.declare = true;
+  s.stray_command_at = 3;
+  s.controller_first_step_delay = 0ms;
+  const Outcomes o = run_scenario(s);
+  ASSERT_EQ(o.master.outcome, RunOutcome::finished) << o.master.message;
+  ASSERT_EQ(o.controller.outcome, RunOutcome::finished) << o.controller.message;
+  EXPECT_EQ(o.counters.commands_received, 21u);  // the controller's 20 and the stray one
+  EXPECT_EQ(o.counters.steps, 20u);
 }
 
 // A participant that publishes other than it declared fails the run, naming the step, the topic and both counts.
