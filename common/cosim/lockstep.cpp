@@ -160,23 +160,28 @@ const RosterEntry* find_in_roster(const Clock& clock, const std::string& name) {
   return nullptr;
 }
 
+namespace {
+// q's counts at the end of `step` (rules 3, 5): declared, else its StepAck(step)'s, else zero.
+TopicCounts counts_at(const RosterEntry& q, const AckTable& acks, SimTime h, std::uint64_t step) {
+  if (q.cadence.declared()) return declared_counts(q, h, step);
+  if (const auto it = acks.find(q.name); it != acks.end() && it->second.step == step) return it->second.counts;
+  return {};
+}
+}  // namespace
+
 std::vector<TopicCounts> step_counts(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h,
                                      std::uint64_t step) {
-  std::vector<TopicCounts> counts(roster.size(), TopicCounts{});
-  for (std::size_t i = 0; i < roster.size(); ++i) {
-    const RosterEntry& q = roster[i];
-    if (q.cadence.declared()) {
-      counts[i] = declared_counts(q, h, step);
-    } else if (const auto it = acks.find(q.name); it != acks.end() && it->second.step == step) {
-      counts[i] = it->second.counts;
-    }
-  }
+  std::vector<TopicCounts> counts;
+  counts.reserve(roster.size());
+  for (const RosterEntry& q : roster) counts.push_back(counts_at(q, acks, h, step));
   return counts;
 }
 
+// No allocation: the physics evaluates it at every wake while it waits for a step.
 TopicCounts step_totals(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h, std::uint64_t step) {
   TopicCounts sum{};
-  for (const TopicCounts& c : step_counts(roster, acks, h, step)) {
+  for (const RosterEntry& q : roster) {
+    const TopicCounts c = counts_at(q, acks, h, step);
     for (std::size_t x = 0; x < kDataTopicCount; ++x) sum[x] += c[x];
   }
   return sum;
