@@ -269,6 +269,7 @@ Clock ClockMaster::publish_clock(std::uint64_t k, SimTime t) {
   clock.step_ns = options_.step_ns;
   clock.lockstep = lockstep_;
   clock.end_of_run = options_.duration_ns != 0 && t >= options_.duration_ns;
+  clock.state_at_every_step = lockstep_ && state_grid_holds_steps(*state_grid_, options_.step_ns);  // rule 6
   clock.state_count = counters_.states;
   clock.roster = roster_;
   clock.real_time_factor = lockstep_ ? 0.0 : *options_.real_time_factor;

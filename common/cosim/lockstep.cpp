@@ -187,6 +187,37 @@ TopicCounts step_totals(const std::vector<RosterEntry>& roster, const AckTable& 
   return sum;
 }
 
+// t_n = floor(n 1e9 den / num) = k h for n = k h num / (1e9 den): an integer for every k iff 1e9 den divides h num
+bool state_grid_holds_steps(const RateGrid& state_grid, SimTime h) {
+  __extension__ typedef __int128 int128;
+  if (h <= 0) return false;
+  const int128 period_scaled = static_cast<int128>(kNanosecondsPerSecond) * state_grid.denominator();
+  return static_cast<int128>(h) * state_grid.numerator() % period_scaled == 0;
+}
+
+bool steps_from_states(const Clock& first, const std::string& name) {
+  if (!first.lockstep || !first.state_at_every_step || first.step_ns <= 0) return false;
+  const RosterEntry* p = find_in_roster(first, name);
+  if (!p || (p->inputs & mask_of(DataTopic::robot_state)) == 0) return false;
+  const TopicMask shared = shared_outputs(first.roster);
+  return std::ranges::all_of(first.roster, [&](const RosterEntry& q) {
+    return &q == p || (q.outputs & p->inputs) == 0 || q.cadence.declared() ||
+           is_upstream(q, p->stage, p->inputs, p->outputs, shared);
+  });
+}
+
+Clock clock_at_state(const Clock& first, std::uint64_t k, std::uint64_t state_count) {
+  Clock c = first;
+  c.step = k;
+  c.sim_time_ns = static_cast<SimTime>(k) * first.step_ns;
+  c.end_of_run = false;
+  c.state_count = state_count;
+  for (RosterEntry& q : c.roster) {
+    if (q.cadence.declared()) q.counts = k == 0 ? TopicCounts{} : declared_counts(q, first.step_ns, k - 1);
+  }
+  return c;
+}
+
 // depth(p) = 1 + max over upstream q of depth(q) (1: the Clock); hops = max depth + 1 (the last StepAck)
 int critical_path_hops(const std::vector<RosterEntry>& roster) {
   std::vector<int> depth(roster.size(), 1);  // roster is sorted by stage: upstream entries come first

@@ -38,6 +38,14 @@
 //     must know that every participant ended step k before Clock(k+1), or a late one would miss a Clock. A
 //     participant sends StepAck(k) only if someone needs it (the demo's sensing and controller at 100 Hz without
 //     latency send none; with a latency of L, the controller acks the steps before its first command).
+//  6. A participant may take its steps from the RobotStates instead of the Clocks, when they tell it all that a
+//     Clock would (steps_from_states): the physics publishes a state stamped t_k before Clock(k) at every step
+//     (Clock.state_at_every_step), the participant reads RobotState, and every other writer of its inputs is
+//     upstream of it (counted by its StepAck or declaration) or declared (its counts up to step k-1 are
+//     declared_counts). It then reads Clock(0) only (the roster), and acts on step k once the state stamped
+//     t_k = k h is in: its Clock is clock_at_state(Clock(0), k, that state's seq + 1), the same Clock the
+//     physics publishes as far as the participant reads it. The physics' Status finished ends its run. One
+//     delivery less per step (the demo's sensing and planner).
 //  The last Clock has end_of_run = true (t_K = duration): nobody acts on it; participants finish.
 // Data from participants of the same or a higher stage is counted through the roster counts of the Clock
 // (their output of earlier steps): a stage-2 controller learns that way how many ModelUpdates a stage-2
@@ -52,6 +60,7 @@
 #include <vector>
 
 #include "cosim/messages.hpp"
+#include "cosim/time.hpp"
 
 namespace softloop::cosim {
 
@@ -107,6 +116,17 @@ std::vector<TopicCounts> step_counts(const std::vector<RosterEntry>& roster, con
                                      std::uint64_t step);
 // Sums step_counts over the roster.
 TopicCounts step_totals(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h, std::uint64_t step);
+
+// True if a RobotState stamped t_k exists at every step k: the state grid holds every multiple of h [ns] > 0.
+bool state_grid_holds_steps(const RateGrid& state_grid, SimTime h);
+
+// True if the roster participant `name` may take its steps from the RobotStates (rule 6), by the first Clock.
+bool steps_from_states(const Clock& first, const std::string& name);
+
+// The Clock of step k >= 1 as a participant of rule 6 reads it, from the first Clock and the number of states
+// published up to t_k = k h (the state stamped t_k included): the declared participants' roster counts are those
+// of step k-1; the others' stay those of the first Clock (such a participant reads none of their topics).
+Clock clock_at_state(const Clock& first, std::uint64_t k, std::uint64_t state_count);
 
 // The number of messages in the longest chain a macro step waits for (rules 2-3): Clock(k) to a participant
 // without upstream, a StepAck from each participant to the next one downstream, the last one's StepAck to the

@@ -114,6 +114,7 @@ struct Clock {
   SimTime step_ns = 0;                 // [ns] h
   bool lockstep = true;
   bool end_of_run = false;
+  bool state_at_every_step = false;    // lockstep: a RobotState stamped t_j precedes Clock(j) at every j < end (rule 6)
   std::uint64_t state_count = 0;
   std::vector<RosterEntry> roster;
   double real_time_factor = 0.0;       // [-] real time: simulated s per wall s; 0 in lockstep

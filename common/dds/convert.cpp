@@ -108,6 +108,7 @@ msg::Clock to_idl(const cosim::Clock& m) {
   o.step_ns(m.step_ns);
   o.lockstep(m.lockstep);
   o.end_of_run(m.end_of_run);
+  o.state_at_every_step(m.state_at_every_step);
   o.state_count(m.state_count);
   if (m.roster.size() > cosim::kMaxParticipants) {
     throw std::invalid_argument("Clock.roster: " + std::to_string(m.roster.size()) + " participants, at most " +
@@ -228,6 +229,7 @@ cosim::Clock from_idl(const msg::Clock& m) {
   o.step_ns = m.step_ns();
   o.lockstep = m.lockstep();
   o.end_of_run = m.end_of_run();
+  o.state_at_every_step = m.state_at_every_step();
   o.state_count = m.state_count();
   for (const auto& r : m.roster()) {
     cosim::RosterEntry e;

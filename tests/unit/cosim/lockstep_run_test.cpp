@@ -1,6 +1,8 @@
 // Whole lockstep runs over the in-memory bus: a clock master on an analytic plant, a sensor at stage 1 and a
 // feedback controller at stage 2, each on its own thread, as the services run them over DDS.
+#include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <thread>
 
 #include <cmath>
@@ -27,9 +29,11 @@ struct Recorded {
 struct Outcomes {
   RunResult master, sensor, controller;
   int sensor_acks = 0, controller_acks = 0;  // StepAcks each published
+  int sensor_clocks = 0;                     // Clocks delivered to the sensor
   MasterCounters counters;
   Recorded recorded;
   std::vector<RobotState> states;
+  std::vector<Clock> clocks;  // every Clock the physics published
 };
 
 struct Scenario {
@@ -54,6 +58,7 @@ struct Scenario {
   double controller_declared_hz = 100.0;
   std::chrono::milliseconds controller_first_step_delay{0};  // the controller's first step takes this long
   int stray_command_at = -1;  // at this step a writer outside the roster publishes a TendonCommand
+  bool sensor_sees_state_at_every_step = true;  // false: its Clocks say otherwise, so it keeps reading them (rule 6)
 };
 
 // Counts the StepAcks a participant publishes.
@@ -73,6 +78,31 @@ class AckPublications final : public Transport {
  private:
   std::unique_ptr<Transport> inner_;
   int& count_;
+};
+
+// Counts the Clocks delivered to a participant; with `hide_states` they say that no state comes at every step.
+class ClockDeliveries final : public Transport {
+ public:
+  ClockDeliveries(std::unique_ptr<Transport> inner, int& count, bool hide_states)
+      : inner_(std::move(inner)), count_(count), hide_states_(hide_states) {}
+  void advertise(Topic topic) override { inner_->advertise(topic); }
+  void subscribe(Topic topic, Handler handler) override {
+    if (topic != Topic::clock) return inner_->subscribe(topic, std::move(handler));
+    inner_->subscribe(topic, [this, handler = std::move(handler)](Message&& m) {
+      ++count_;
+      if (hide_states_) std::get<Clock>(m).state_at_every_step = false;
+      handler(std::move(m));
+    });
+  }
+  void unsubscribe(Topic topic) override { inner_->unsubscribe(topic); }
+  void publish(const Message& message) override { inner_->publish(message); }
+  bool flush(std::chrono::milliseconds timeout) override { return inner_->flush(timeout); }
+  void close() override { inner_->close(); }
+
+ private:
+  std::unique_ptr<Transport> inner_;
+  int& count_;
+  bool hide_states_;
 };
 
 ParticipantOptions sensor_options(std::chrono::milliseconds timeout) {
@@ -103,10 +133,19 @@ Outcomes run_scenario(const Scenario& s) {
   const RateGrid every_step(100);
   std::unique_ptr<Transport> stray = bus.connect("stray");  // a softloop-cmd not among the participants
   stray->advertise(Topic::tendon_command);
+  std::mutex clocks_mutex;
+  stray->subscribe(Topic::clock, [&](Message&& m) {
+    std::lock_guard lock(clocks_mutex);
+    out.clocks.push_back(std::get<Clock>(m));
+  });
   std::thread sensor([&] {
     ParticipantOptions o = sensor_options(p_timeout);
     if (s.declare) o.cadence = output_cadence(CadenceKind::every_instant, every_step, 0);
-    LockstepParticipant p(std::make_unique<AckPublications>(bus.connect("sensor"), out.sensor_acks), o);
+    LockstepParticipant p(std::make_unique<AckPublications>(
+                              std::make_unique<ClockDeliveries>(bus.connect("sensor"), out.sensor_clocks,
+                                                                !s.sensor_sees_state_at_every_step),
+                              out.sensor_acks),
+                          o);
     std::uint64_t seq = 0;
     out.sensor = p.run(
         [&](const StepInputs& in, StepOutputs& o) {
@@ -283,6 +322,76 @@ TEST(LockstepRun, ADeclaredCadenceThatIsNotKeptFailsTheRun) {
   EXPECT_EQ(o.controller.message, "step 1: published 2 TendonCommand samples in all, but its declared output "
                                   "cadence makes 1");
   EXPECT_EQ(o.master.outcome, RunOutcome::failed);
+}
+
+// Rule 6: the sensor reads the states only, and a state comes at every step: it reads Clock(0) and takes every
+// later step from the state stamped t_k; the run is the one in which it reads every Clock, whatever the arrival
+// order, and it finishes with the physics.
+TEST(LockstepRun, AParticipantTakesItsStepsFromTheStates) {
+  Scenario s;
+  s.duration = 200'000'000;
+  s.sensor_sees_state_at_every_step = false;
+  const Outcomes clocked = run_scenario(s);
+  ASSERT_EQ(clocked.master.outcome, RunOutcome::finished) << clocked.master.message;
+  EXPECT_EQ(clocked.sensor_clocks, 21);  // steps 0..19 and the end of the run
+  s.sensor_sees_state_at_every_step = true;
+  for (const bool declare : {false, true}) {
+    s.declare = declare;
+    for (const std::optional<std::uint64_t> shuffle : {std::optional<std::uint64_t>{}, std::optional<std::uint64_t>{1},
+                                                       std::optional<std::uint64_t>{2}}) {
+      s.shuffle = shuffle;
+      const Outcomes o = run_scenario(s);
+      ASSERT_EQ(o.master.outcome, RunOutcome::finished) << o.master.message;
+      ASSERT_EQ(o.sensor.outcome, RunOutcome::finished) << o.sensor.message;
+      ASSERT_EQ(o.controller.outcome, RunOutcome::finished) << o.controller.message;
+      EXPECT_EQ(o.sensor.steps, 20u);
+      EXPECT_LE(o.sensor_clocks, 2);  // Clock(0), and Clock(1) if it was on its way before the reader went
+      ASSERT_EQ(o.states.size(), clocked.states.size());
+      for (std::size_t i = 0; i < o.states.size(); ++i) {
+        EXPECT_EQ(o.states[i].tip_position, clocked.states[i].tip_position) << "state " << i;
+      }
+      EXPECT_EQ(o.recorded.poses_per_step, clocked.recorded.poses_per_step);
+    }
+  }
+  // at 50 Hz there is no state at every other step: the sensor reads every Clock
+  s.state_rate = 50.0;
+  s.declare = false;
+  s.shuffle.reset();
+  const Outcomes half = run_scenario(s);
+  ASSERT_EQ(half.master.outcome, RunOutcome::finished) << half.master.message;
+  EXPECT_EQ(half.sensor_clocks, 21);
+}
+
+// Rule 6: the Clock a participant makes from Clock(0) and the state stamped t_k is the physics' Clock(k) in all
+// it reads: the step, its time, the state count (that state's seq + 1) and the declared participants' counts.
+TEST(LockstepRun, TheClockAtAStateIsThePhysicsClock) {
+  Scenario s;
+  s.duration = 200'000'000;
+  s.declare = true;
+  s.controller_latency = 20'000'000;  // its first command at step 2
+  for (const double state_rate : {100.0, 300.0}) {  // 300 Hz: three or four states per step (undeclared sensor)
+    s.state_rate = state_rate;
+    s.declare = state_rate == 100.0;
+    const Outcomes o = run_scenario(s);
+    ASSERT_EQ(o.master.outcome, RunOutcome::finished) << o.master.message;
+    ASSERT_EQ(o.clocks.size(), 21u);
+    ASSERT_TRUE(o.clocks[0].state_at_every_step);
+    for (std::size_t k = 1; k < 20; ++k) {
+      const Clock& real = o.clocks[k];
+      const auto state = std::ranges::find(o.states, real.sim_time_ns, &RobotState::sim_time_ns);
+      ASSERT_NE(state, o.states.end()) << "step " << k;
+      const Clock made = clock_at_state(o.clocks[0], k, state->seq + 1);
+      EXPECT_EQ(made.step, real.step);
+      EXPECT_EQ(made.sim_time_ns, real.sim_time_ns);
+      EXPECT_EQ(made.state_count, real.state_count) << "step " << k;
+      ASSERT_EQ(made.roster.size(), real.roster.size());
+      for (std::size_t i = 0; i < made.roster.size() && s.declare; ++i) {
+        EXPECT_EQ(made.roster[i].name, real.roster[i].name);
+        EXPECT_EQ(made.roster[i].counts, real.roster[i].counts) << real.roster[i].name << ", step " << k;
+      }
+    }
+    EXPECT_TRUE(o.clocks[20].end_of_run);
+  }
 }
 
 TEST(LockstepRun, StateRateThatDoesNotDivideTheMacroStep) {

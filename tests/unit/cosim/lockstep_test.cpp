@@ -276,6 +276,64 @@ TEST(Lockstep, ADeclaredUpstreamThatReadsASharedOutputStillAcks) {
   EXPECT_TRUE(acks_needed(c.roster, 0, kH, 5));
 }
 
+// Rule 6: a state stamped t_k at every step needs every multiple of h on the state grid.
+TEST(Lockstep, TheStateGridHoldsEveryStepOnlyWhenItsInstantsFallOnThem) {
+  EXPECT_TRUE(state_grid_holds_steps(RateGrid(100), kH));
+  EXPECT_TRUE(state_grid_holds_steps(RateGrid(300), kH));             // 3.33 ms: every third instant is a step
+  EXPECT_TRUE(state_grid_holds_steps(RateGrid(100), 500'000'000));    // the demo's 0.5 s training steps
+  EXPECT_FALSE(state_grid_holds_steps(RateGrid(50), kH));             // every other step has no state
+  EXPECT_FALSE(state_grid_holds_steps(RateGrid(30), kH));             // 33.3 ms
+  EXPECT_FALSE(state_grid_holds_steps(RateGrid(133, 4), kH));         // 33.25 Hz
+  EXPECT_TRUE(state_grid_holds_steps(RateGrid(400, 3), 30'000'000));  // 133.3 Hz: 7.5 ms, 4 of them in 30 ms
+  EXPECT_FALSE(state_grid_holds_steps(RateGrid(100), 0));
+  EXPECT_TRUE(state_grid_holds_steps(RateGrid(1'000'000'000), INT64_MAX));  // no overflow
+}
+
+// Rule 6: who may take its steps from the states.
+TEST(Lockstep, StepsFromStatesNeedEveryOtherInputCountedWithoutTheClock) {
+  Clock c = tracking_clock(0, true, true);
+  c.lockstep = true;
+  c.state_at_every_step = true;
+  EXPECT_TRUE(steps_from_states(c, "sensing"));     // reads the states only
+  EXPECT_TRUE(steps_from_states(c, "planner"));     // and poses of the declared sensing (its roster counts)
+  EXPECT_FALSE(steps_from_states(c, "controller"));  // reads no state
+  EXPECT_FALSE(steps_from_states(c, "nobody"));      // not in the roster
+  // the planner reads the poses of an undeclared sensing of a higher stage: those counts come with the Clock
+  EXPECT_FALSE(steps_from_states(tracking_clock(0, false, true), "planner"));
+  Clock undeclared = tracking_clock(0, false, true);
+  undeclared.state_at_every_step = true;
+  EXPECT_FALSE(steps_from_states(undeclared, "planner"));
+  EXPECT_TRUE(steps_from_states(undeclared, "sensing"));
+  // an undeclared writer upstream of the reader is counted by its StepAck: a stage-3 reader of the poses
+  undeclared.roster.push_back(RosterEntry{"logger", 3, kStateIn | kPoseOut, 0, {}});
+  EXPECT_TRUE(steps_from_states(undeclared, "logger"));
+  // no state at every step, or real time: the Clocks
+  c.state_at_every_step = false;
+  EXPECT_FALSE(steps_from_states(c, "sensing"));
+  c.state_at_every_step = true;
+  c.lockstep = false;
+  EXPECT_FALSE(steps_from_states(c, "sensing"));
+}
+
+// Rule 6: the Clock a participant makes from Clock(0) and the state count: the declared participants' counts of
+// step k-1, the time k h.
+TEST(Lockstep, TheClockAtAStateCountsTheDeclaredOutputOfTheStepBefore) {
+  Clock first = tracking_clock(0, true, true);
+  first.roster[1].counts = {};
+  first.roster[2].counts = {};
+  first.roster[2].cadence.latency_ns = 20'000'000;  // commands from step 2 on
+  const Clock c = clock_at_state(first, 7, 8);
+  EXPECT_EQ(c.step, 7u);
+  EXPECT_EQ(c.sim_time_ns, 7 * kH);
+  EXPECT_EQ(c.step_ns, kH);
+  EXPECT_EQ(c.state_count, 8u);
+  EXPECT_FALSE(c.end_of_run);
+  EXPECT_EQ(c.roster[1].counts[kPose], 7u);  // steps 0..6
+  EXPECT_EQ(c.roster[2].counts[kCmd], 5u);   // steps 2..6
+  EXPECT_EQ(c.roster[0].counts, TopicCounts{});  // undeclared: the first Clock's
+  EXPECT_EQ(clock_at_state(first, 1, 2).roster[1].counts[kPose], 1u);
+}
+
 TEST(Lockstep, DescribesTheRoster) {
   EXPECT_EQ(describe_roster(clock_at(0).roster), "sensing (stage 1), controller (stage 2), trainer (stage 2)");
   EXPECT_EQ(describe_roster({}), "nobody");
