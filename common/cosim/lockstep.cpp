@@ -195,18 +195,26 @@ bool state_grid_holds_steps(const RateGrid& state_grid, SimTime h) {
   return static_cast<int128>(h) * state_grid.numerator() % period_scaled == 0;
 }
 
-bool steps_from_states(const Clock& first, const std::string& name) {
-  if (!first.lockstep || !first.state_at_every_step || first.step_ns <= 0) return false;
+StepSource step_source(const Clock& first, const std::string& name) {
+  if (!first.lockstep || first.step_ns <= 0) return {};
   const RosterEntry* p = find_in_roster(first, name);
-  if (!p || (p->inputs & mask_of(DataTopic::robot_state)) == 0) return false;
+  if (!p) return {};
   const TopicMask shared = shared_outputs(first.roster);
-  return std::ranges::all_of(first.roster, [&](const RosterEntry& q) {
+  const bool counted = std::ranges::all_of(first.roster, [&](const RosterEntry& q) {
     return &q == p || (q.outputs & p->inputs) == 0 || q.cadence.declared() ||
            is_upstream(q, p->stage, p->inputs, p->outputs, shared);
   });
+  if (!counted) return {};
+  if (first.state_at_every_step && (p->inputs & mask_of(DataTopic::robot_state)) != 0) {
+    return {StepSource::Kind::states, ""};
+  }
+  for (const RosterEntry& q : first.roster) {
+    if (&q != p && needs_ack(q, p->stage, p->inputs, p->outputs, shared)) return {StepSource::Kind::upstream_acks, q.name};
+  }
+  return {};
 }
 
-Clock clock_at_state(const Clock& first, std::uint64_t k, std::uint64_t state_count) {
+Clock clock_at(const Clock& first, std::uint64_t k, std::uint64_t state_count) {
   Clock c = first;
   c.step = k;
   c.sim_time_ns = static_cast<SimTime>(k) * first.step_ns;

@@ -38,14 +38,18 @@
 //     must know that every participant ended step k before Clock(k+1), or a late one would miss a Clock. A
 //     participant sends StepAck(k) only if someone needs it (the demo's sensing and controller at 100 Hz without
 //     latency send none; with a latency of L, the controller acks the steps before its first command).
-//  6. A participant may take its steps from the RobotStates instead of the Clocks, when they tell it all that a
-//     Clock would (steps_from_states): the physics publishes a state stamped t_k before Clock(k) at every step
-//     (Clock.state_at_every_step), the participant reads RobotState, and every other writer of its inputs is
-//     upstream of it (counted by its StepAck or declaration) or declared (its counts up to step k-1 are
-//     declared_counts). It then reads Clock(0) only (the roster), and acts on step k once the state stamped
-//     t_k = k h is in: its Clock is clock_at_state(Clock(0), k, that state's seq + 1), the same Clock the
-//     physics publishes as far as the participant reads it. The physics' Status finished ends its run. One
-//     delivery less per step (the demo's sensing and planner).
+//  6. A participant may take its steps from the data instead of the Clocks, when the data tell it all that a
+//     Clock would (step_source): every other writer of its inputs is upstream of it (counted by its StepAck or
+//     declaration) or declared (its counts up to step k-1 are declared_counts), and either
+//       states:        the physics publishes a state stamped t_k before Clock(k) at every step
+//                      (Clock.state_at_every_step) and the participant reads RobotState: it acts on step k once
+//                      the state stamped t_k = k h is in, or
+//       upstream acks: it waits for the StepAck of an upstream participant at every step anyway: it acts on step
+//                      k once that StepAck(k) is in.
+//     It reads Clock(0) only (the roster), and its Clock(k) is clock_at(Clock(0), k, the state's seq + 1), the
+//     same Clock the physics publishes as far as the participant reads it. It cannot miss a step: it takes the
+//     states in order from its queue, and an upstream's StepAck(k+1) waits for its own step k. The physics'
+//     Status finished ends its run. One delivery less per step (the demo's sensing, planner and controller).
 //  The last Clock has end_of_run = true (t_K = duration): nobody acts on it; participants finish.
 // Data from participants of the same or a higher stage is counted through the roster counts of the Clock
 // (their output of earlier steps): a stage-2 controller learns that way how many ModelUpdates a stage-2
@@ -120,13 +124,19 @@ TopicCounts step_totals(const std::vector<RosterEntry>& roster, const AckTable& 
 // True if a RobotState stamped t_k exists at every step k: the state grid holds every multiple of h [ns] > 0.
 bool state_grid_holds_steps(const RateGrid& state_grid, SimTime h);
 
-// True if the roster participant `name` may take its steps from the RobotStates (rule 6), by the first Clock.
-bool steps_from_states(const Clock& first, const std::string& name);
+// Where a roster participant takes its steps from after Clock(0) (rule 6).
+struct StepSource {
+  enum class Kind { clocks, states, upstream_acks };
+  Kind kind = Kind::clocks;
+  std::string upstream;  // upstream_acks: the participant whose StepAck(k) starts step k
+};
+StepSource step_source(const Clock& first, const std::string& name);
 
 // The Clock of step k >= 1 as a participant of rule 6 reads it, from the first Clock and the number of states
-// published up to t_k = k h (the state stamped t_k included): the declared participants' roster counts are those
-// of step k-1; the others' stay those of the first Clock (such a participant reads none of their topics).
-Clock clock_at_state(const Clock& first, std::uint64_t k, std::uint64_t state_count);
+// published up to t_k = k h (the state stamped t_k included; 0 for a participant that reads no state): the declared
+// participants' roster counts are those of step k-1; the others' stay those of the first Clock (such a participant
+// reads none of their topics).
+Clock clock_at(const Clock& first, std::uint64_t k, std::uint64_t state_count);
 
 // The number of messages in the longest chain a macro step waits for (rules 2-3): Clock(k) to a participant
 // without upstream, a StepAck from each participant to the next one downstream, the last one's StepAck to the

@@ -317,41 +317,49 @@ std::optional<RunResult> LockstepParticipant::await_clock(const std::function<bo
   return std::nullopt;
 }
 
-// Rule 6: the step after the last one from the RobotState stamped t_k = k h (or the physics' Status finished: the
-// run's end), or a failed peer => clock
-std::optional<RunResult> LockstepParticipant::await_state(const std::function<bool()>& stop_requested, Clock& clock) {
+// Rule 6: the step after the last one from the data (the RobotState stamped t_k = k h, or the upstream's
+// StepAck(k)), or the physics' Status finished (the run's end), or a failed peer => clock
+std::optional<RunResult> LockstepParticipant::await_step_in_data(const std::function<bool()>& stop_requested,
+                                                                 Clock& clock) {
   const std::uint64_t k = next_step_;
   const SimTime t = static_cast<SimTime>(k) * first_clock_->step_ns;
+  const bool from_states = step_source_.kind == StepSource::Kind::states;
   std::optional<std::string> failure;
-  std::optional<std::uint64_t> state_count;  // of the state stamped t
+  std::optional<std::uint64_t> state_count;  // of the state stamped t (0: an upstream's StepAck(k) is in)
   std::optional<SimTime> finished_at;        // the physics' end of run
-  const auto got_state = [&] {
+  const auto got_step = [&] {
     failure = peer_failure();
     if (failure) return true;
-    for (const Received& r : inbox_.data[static_cast<std::size_t>(DataTopic::robot_state)]) {
-      const auto& s = std::get<RobotState>(r.message);
-      if (s.sim_time_ns == t) {
-        state_count = s.seq + 1;
-        return true;
+    if (from_states) {
+      for (const Received& r : inbox_.data[static_cast<std::size_t>(DataTopic::robot_state)]) {
+        const auto& s = std::get<RobotState>(r.message);
+        if (s.sim_time_ns == t) {
+          state_count = s.seq + 1;
+          return true;
+        }
       }
+    } else if (const auto it = inbox_.acks.find(step_source_.upstream); it != inbox_.acks.end() && it->second.step >= k) {
+      state_count = 0;
+      return true;
     }
     for (const auto& [name, s] : inbox_.statuses) {
       if (s.stage < 0 && s.state == ParticipantState::finished) finished_at = s.sim_time_ns;
     }
     return finished_at.has_value();
   };
-  switch (wait_on(inbox_, got_state, steady_clock::now() + options_.timeout, options_.heartbeat,
+  switch (wait_on(inbox_, got_step, steady_clock::now() + options_.timeout, options_.heartbeat,
                   [this] { publish_status(state_, ""); }, stop_requested)) {
     case WaitEnd::stop: return stopped(k);
     case WaitEnd::timeout:
-      return fail("no RobotState for step " + std::to_string(k) + " (t = " + std::to_string(to_seconds(t)) +
-                      " s) from the physics within " + seconds_text(options_.timeout),
+      return fail("step " + std::to_string(k) + " (t = " + std::to_string(to_seconds(t)) + " s): no " +
+                      (from_states ? std::string("RobotState from the physics") : "StepAck from " + step_source_.upstream) +
+                      " within " + seconds_text(options_.timeout),
                   steps_);
     case WaitEnd::ready: break;
   }
   if (failure) return end_because(*failure);
   if (state_count) {
-    clock = clock_at_state(*first_clock_, k, *state_count);
+    clock = clock_at(*first_clock_, k, *state_count);
   } else {
     clock = *first_clock_;
     clock.step = k;
@@ -535,10 +543,11 @@ std::optional<RunResult> LockstepParticipant::drop_unneeded_acks(const Clock& cl
   return std::nullopt;
 }
 
-// Rule 6: a participant whose RobotStates tell it all that its Clocks would deletes its Clock reader (one delivery
-// less per step) and takes its steps from the states.
-std::optional<RunResult> LockstepParticipant::take_steps_from_states(const Clock& clock) {
-  if (!steps_from_states(clock, options_.name)) return std::nullopt;
+// Rule 6: a participant whose data tell it all that its Clocks would deletes its Clock reader (one delivery less
+// per step) and takes its steps from the data.
+std::optional<RunResult> LockstepParticipant::take_steps_from_data(const Clock& clock) {
+  step_source_ = step_source(clock, options_.name);
+  if (step_source_.kind == StepSource::Kind::clocks) return std::nullopt;
   try {
     transport_->unsubscribe(Topic::clock);
   } catch (const std::exception& e) {
@@ -601,7 +610,7 @@ RunResult LockstepParticipant::run(const StepFunction& on_step, const std::funct
     if (stop_requested && stop_requested()) return stopped(next_step_);
     Clock clock;
     if (first_clock_) {
-      if (auto r = await_state(stop_requested, clock)) return *r;      // => the Clock of step k, from its state
+      if (auto r = await_step_in_data(stop_requested, clock)) return *r;  // => the Clock of step k, from the data
     } else {
       if (auto r = await_clock(stop_requested, clock)) return *r;      // => the Clock of step k
     }
@@ -624,7 +633,7 @@ RunResult LockstepParticipant::run(const StepFunction& on_step, const std::funct
     if (!acks_needed_checked_) {
       acks_needed_checked_ = true;
       if (auto r = drop_unneeded_acks(clock)) return *r;
-      if (auto r = take_steps_from_states(clock)) return *r;
+      if (auto r = take_steps_from_data(clock)) return *r;
     }
     watch_peers();
     if (!clock.lockstep && steady_clock::now() - last_beat_ > std::chrono::seconds(1)) {

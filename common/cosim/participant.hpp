@@ -20,7 +20,8 @@
 // Call order: construct -> run() once -> destroy. run() announces the participant (Status joining, with its
 // stage, inputs and outputs), then per Clock(k) of the physics: [lockstep] waits for the StepAcks of its
 // upstream and until every input of step k is in (see cosim/lockstep.hpp),
-// (rule 6: when the RobotStates say all that its Clocks would, it reads Clock(0) only and steps on the states),
+// (rule 6: when the data say all that its Clocks would, it reads Clock(0) only and steps on the RobotStates or
+// an upstream's StepAcks),
 // calls on_step with every input stamped <= t_k that it has not seen yet, publishes what on_step published,
 // then StepAck(k) with the cumulative counts (the caller never counts), unless it declared its output cadence and
 // nobody needs that StepAck (rule 5). A declared cadence is checked after every step: publishing other than it
@@ -187,8 +188,8 @@ class LockstepParticipant {
   std::optional<RunResult> check_cadence(const Clock& clock);
   std::optional<RunResult> acknowledge(const Clock& clock);
   std::optional<RunResult> drop_unneeded_acks(const Clock& clock);  // on the first Clock
-  std::optional<RunResult> take_steps_from_states(const Clock& clock);  // on the first Clock (rule 6)
-  std::optional<RunResult> await_state(const std::function<bool()>& stop_requested, Clock& clock);  // rule 6
+  std::optional<RunResult> take_steps_from_data(const Clock& clock);  // on the first Clock (rule 6)
+  std::optional<RunResult> await_step_in_data(const std::function<bool()>& stop_requested, Clock& clock);  // rule 6
 
   std::unique_ptr<Transport> transport_;
   ParticipantOptions options_;
@@ -209,7 +210,8 @@ class LockstepParticipant {
   bool started_ = false;          // a Clock was taken
   bool deadlines_set_ = false;    // real time: set_deadlines() done
   bool acks_needed_checked_ = false;  // the first Clock's roster was asked whether StepAcks are needed
-  std::optional<Clock> first_clock_;  // rule 6: steps are taken from the RobotStates, with this Clock(0)'s roster
+  StepSource step_source_;             // rule 6: where the steps after Clock(0) come from
+  std::optional<Clock> first_clock_;  // rule 6: Clock(0), when the steps come from the data
   std::chrono::steady_clock::time_point last_beat_{};
   // who this process is
   Identity identity_;

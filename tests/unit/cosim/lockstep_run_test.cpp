@@ -380,7 +380,7 @@ TEST(LockstepRun, TheClockAtAStateIsThePhysicsClock) {
       const Clock& real = o.clocks[k];
       const auto state = std::ranges::find(o.states, real.sim_time_ns, &RobotState::sim_time_ns);
       ASSERT_NE(state, o.states.end()) << "step " << k;
-      const Clock made = clock_at_state(o.clocks[0], k, state->seq + 1);
+      const Clock made = clock_at(o.clocks[0], k, state->seq + 1);
       EXPECT_EQ(made.step, real.step);
       EXPECT_EQ(made.sim_time_ns, real.sim_time_ns);
       EXPECT_EQ(made.state_count, real.state_count) << "step " << k;
@@ -816,7 +816,7 @@ TEST(LockstepRunStages, ASameStageReaderSeesTheOutputOfTheStepBefore) {
 
 // What a participant's transport saw of the StepAcks: those delivered after its first Clock, and unsubscribe().
 struct AckCounts {
-  std::atomic<int> clocks{0}, acks_after_first_clock{0};
+  std::atomic<int> clocks{0}, acks_after_step_0{0};
   std::atomic<bool> unsubscribed{false};
 };
 
@@ -829,7 +829,7 @@ class CountingAcks final : public Transport {
     if (topic != Topic::step_ack && topic != Topic::clock) return inner_->subscribe(topic, std::move(handler));
     inner_->subscribe(topic, [this, topic, handler = std::move(handler)](Message&& m) {
       if (topic == Topic::clock) counts_.clocks += 1;
-      if (topic == Topic::step_ack && counts_.clocks > 1) counts_.acks_after_first_clock += 1;
+      if (topic == Topic::step_ack && std::get<StepAck>(m).step > 0) counts_.acks_after_step_0 += 1;
       handler(std::move(m));
     });
   }
@@ -866,9 +866,13 @@ TEST(LockstepRunStages, AParticipantWithoutUpstreamStopsReadingStepAcks) {
     EXPECT_EQ(taken.stamps[k][0], taken.step_times[k]) << "step " << k;
   }
   EXPECT_TRUE(s.unsubscribed);
-  EXPECT_EQ(s.acks_after_first_clock, 0);
+  EXPECT_EQ(s.acks_after_step_0, 0);
   EXPECT_FALSE(c.unsubscribed);
-  EXPECT_GE(c.acks_after_first_clock, 29);  // the sensor's acks of steps 1..29 at least
+  EXPECT_GE(c.acks_after_step_0, 29);  // the sensor's acks of steps 1..29 (and its own)
+  // rule 6: the sensor steps on the states, the controller on the sensor's StepAcks: Clock(0) is all they read
+  // (and Clock(1), if it was on its way before the reader went)
+  EXPECT_LE(s.clocks, 2);
+  EXPECT_LE(c.clocks, 2);
 }
 
 }  // namespace

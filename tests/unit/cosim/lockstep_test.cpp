@@ -289,30 +289,42 @@ TEST(Lockstep, TheStateGridHoldsEveryStepOnlyWhenItsInstantsFallOnThem) {
   EXPECT_TRUE(state_grid_holds_steps(RateGrid(1'000'000'000), INT64_MAX));  // no overflow
 }
 
-// Rule 6: who may take its steps from the states.
-TEST(Lockstep, StepsFromStatesNeedEveryOtherInputCountedWithoutTheClock) {
+// Rule 6: who may take its steps from the data, and from which.
+TEST(Lockstep, StepsFromTheDataNeedEveryOtherInputCountedWithoutTheClock) {
+  using Kind = StepSource::Kind;
+  const auto kind = [](const Clock& c, const std::string& name) { return step_source(c, name).kind; };
   Clock c = tracking_clock(0, true, true);
   c.lockstep = true;
   c.state_at_every_step = true;
-  EXPECT_TRUE(steps_from_states(c, "sensing"));     // reads the states only
-  EXPECT_TRUE(steps_from_states(c, "planner"));     // and poses of the declared sensing (its roster counts)
-  EXPECT_FALSE(steps_from_states(c, "controller"));  // reads no state
-  EXPECT_FALSE(steps_from_states(c, "nobody"));      // not in the roster
+  EXPECT_EQ(kind(c, "sensing"), Kind::states);  // reads the states only
+  EXPECT_EQ(kind(c, "planner"), Kind::states);  // and poses of the declared sensing (its roster counts)
+  EXPECT_EQ(kind(c, "nobody"), Kind::clocks);   // not in the roster
+  // the controller reads no state, but waits for the planner's StepAck at every step
+  EXPECT_EQ(kind(c, "controller"), Kind::upstream_acks);
+  EXPECT_EQ(step_source(c, "controller").upstream, "planner");
+  // without the planner it waits for nobody's StepAck (sensing declares): the Clocks
+  Clock no_planner = c;
+  no_planner.roster.erase(no_planner.roster.begin());
+  EXPECT_EQ(kind(no_planner, "controller"), Kind::clocks);
   // the planner reads the poses of an undeclared sensing of a higher stage: those counts come with the Clock
-  EXPECT_FALSE(steps_from_states(tracking_clock(0, false, true), "planner"));
   Clock undeclared = tracking_clock(0, false, true);
   undeclared.state_at_every_step = true;
-  EXPECT_FALSE(steps_from_states(undeclared, "planner"));
-  EXPECT_TRUE(steps_from_states(undeclared, "sensing"));
+  EXPECT_EQ(kind(undeclared, "planner"), Kind::clocks);
+  EXPECT_EQ(kind(undeclared, "sensing"), Kind::states);
+  EXPECT_EQ(kind(undeclared, "controller"), Kind::upstream_acks);  // planner's and sensing's acks: the first
+  EXPECT_EQ(step_source(undeclared, "controller").upstream, "planner");
   // an undeclared writer upstream of the reader is counted by its StepAck: a stage-3 reader of the poses
   undeclared.roster.push_back(RosterEntry{"logger", 3, kStateIn | kPoseOut, 0, {}});
-  EXPECT_TRUE(steps_from_states(undeclared, "logger"));
+  EXPECT_EQ(kind(undeclared, "logger"), Kind::states);
+  // a trainer of the controller's own stage publishes ModelUpdates the controller reads: counted by the Clock
+  c.roster.push_back(RosterEntry{"trainer", 2, kPoseOut, mask_of(DataTopic::model_update), {}});
+  EXPECT_EQ(kind(c, "controller"), Kind::clocks);
   // no state at every step, or real time: the Clocks
   c.state_at_every_step = false;
-  EXPECT_FALSE(steps_from_states(c, "sensing"));
+  EXPECT_EQ(kind(c, "sensing"), Kind::clocks);
   c.state_at_every_step = true;
   c.lockstep = false;
-  EXPECT_FALSE(steps_from_states(c, "sensing"));
+  EXPECT_EQ(kind(c, "sensing"), Kind::clocks);
 }
 
 // Rule 6: the Clock a participant makes from Clock(0) and the state count: the declared participants' counts of
@@ -322,7 +334,7 @@ TEST(Lockstep, TheClockAtAStateCountsTheDeclaredOutputOfTheStepBefore) {
   first.roster[1].counts = {};
   first.roster[2].counts = {};
   first.roster[2].cadence.latency_ns = 20'000'000;  // commands from step 2 on
-  const Clock c = clock_at_state(first, 7, 8);
+  const Clock c = clock_at(first, 7, 8);
   EXPECT_EQ(c.step, 7u);
   EXPECT_EQ(c.sim_time_ns, 7 * kH);
   EXPECT_EQ(c.step_ns, kH);
@@ -331,7 +343,7 @@ TEST(Lockstep, TheClockAtAStateCountsTheDeclaredOutputOfTheStepBefore) {
   EXPECT_EQ(c.roster[1].counts[kPose], 7u);  // steps 0..6
   EXPECT_EQ(c.roster[2].counts[kCmd], 5u);   // steps 2..6
   EXPECT_EQ(c.roster[0].counts, TopicCounts{});  // undeclared: the first Clock's
-  EXPECT_EQ(clock_at_state(first, 1, 2).roster[1].counts[kPose], 1u);
+  EXPECT_EQ(clock_at(first, 1, 2).roster[1].counts[kPose], 1u);
 }
 
 TEST(Lockstep, DescribesTheRoster) {
