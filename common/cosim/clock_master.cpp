@@ -299,6 +299,11 @@ RunResult ClockMaster::finish() {
 std::optional<RunResult> ClockMaster::await_step(const Clock& clock, const std::function<bool()>& stop_requested) {
   const std::uint64_t k = clock.step;
   const auto t0 = steady_clock::now();
+  if (!acks_dropped_ && master_needs_no_more_acks(clock)) {
+    // rules 5, 6: no StepAck is needed again; deleting the reader spares every later one a delivery here
+    transport_->unsubscribe(Topic::step_ack);
+    acks_dropped_ = true;
+  }
   std::vector<std::string> no_ack;
   std::optional<std::string> failure, refusal;
   std::uint64_t required = 0;
@@ -311,7 +316,7 @@ std::optional<RunResult> ClockMaster::await_step(const Clock& clock, const std::
     if (failure) return true;
     no_ack = missing_acks(clock, inbox_.acks);
     if (!no_ack.empty()) return false;
-    required = step_totals(roster_, inbox_.acks, options_.step_ns, k)[static_cast<std::size_t>(DataTopic::tendon_command)];
+    required = step_totals(clock, inbox_.acks)[static_cast<std::size_t>(DataTopic::tendon_command)];
     received = roster_commands_received();
     return received >= required;
   };
@@ -333,7 +338,7 @@ std::optional<RunResult> ClockMaster::await_step(const Clock& clock, const std::
   if (failure) return fail("stopping because " + *failure);
   {
     std::lock_guard lock(inbox_.mutex);
-    const std::vector<TopicCounts> counts = step_counts(roster_, inbox_.acks, options_.step_ns, k);
+    const std::vector<TopicCounts> counts = step_counts(clock, inbox_.acks);
     for (std::size_t i = 0; i < roster_.size(); ++i) roster_[i].counts = counts[i];
   }
   counters_.wait_seconds += seconds_since(t0);

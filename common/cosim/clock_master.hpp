@@ -132,6 +132,7 @@ class ClockMaster {
   std::uint64_t commands_off_roster_ = 0;    // [-] of them, from a source not in the roster
   // the run in progress
   bool lockstep_ = true;
+  bool acks_dropped_ = false;  // the StepAck reader was deleted: no StepAck is needed again (rules 5, 6)
   ParticipantState run_state_ = ParticipantState::joining;
   std::optional<RateGrid> state_grid_;  // RobotState instants
   double state_period_s_ = 0.0;         // [s]

@@ -82,34 +82,93 @@ bool needs_ack(const RosterEntry& q, std::int16_t stage, TopicMask inputs, Topic
 }
 
 namespace {
+StepSource step_source_of(const Clock& first, const RosterEntry& p) {
+  if (!first.lockstep || first.step_ns <= 0) return {};
+  const TopicMask shared = shared_outputs(first.roster);
+  const bool counted = std::ranges::all_of(first.roster, [&](const RosterEntry& q) {
+    return &q == &p || (q.outputs & p.inputs) == 0 || q.cadence.declared() ||
+           is_upstream(q, p.stage, p.inputs, p.outputs, shared);
+  });
+  if (!counted) return {};
+  if (first.state_at_every_step && (p.inputs & mask_of(DataTopic::robot_state)) != 0) {
+    return {StepSource::Kind::states, ""};
+  }
+  for (const RosterEntry& q : first.roster) {
+    if (&q != &p && needs_ack(q, p.stage, p.inputs, p.outputs, shared)) return {StepSource::Kind::upstream_acks, q.name};
+  }
+  return {};
+}
+}  // namespace
+
+StepSource step_source(const Clock& first, const std::string& name) {
+  const RosterEntry* p = find_in_roster(first, name);
+  return p ? step_source_of(first, *p) : StepSource{};
+}
+
+namespace {
 // Whether a declared participant publishes a sample in step k: its declared count grows there.
 bool publishes_in(const OutputCadence& c, SimTime h, std::uint64_t k) {
   return declared_count(c, h, k) > (k == 0 ? 0 : declared_count(c, h, k - 1));
 }
 
-// The physics knows that roster[i] has ended step k once it has its StepAck(k) or roster[i] is covered at k
-// (rule 5): it publishes in step k, and the physics counts that sample (TendonCommand) or a participant downstream
-// of it waits for it (reads it, acts after it). The physics knows when that one ended step k in turn: by its
-// StepAck, or because it is covered itself.
-bool covered(const std::vector<RosterEntry>& roster, std::size_t i, TopicMask shared, SimTime h, std::uint64_t k) {
-  const RosterEntry& q = roster[i];
-  if (!q.cadence.declared() || !publishes_in(q.cadence, h, k)) return false;
-  if ((q.outputs & mask_of(DataTopic::tendon_command)) != 0) return true;
+// Whether a declared participant publishes a sample in every step from k on: its period is at most h (every step
+// holds an instant) and t_k >= L (the instants' samples are due from then on).
+bool publishes_from(const OutputCadence& c, SimTime h, std::uint64_t k) {
+  __extension__ typedef __int128 int128;
+  if (!c.declared() || cadence_problem(c) || h <= 0) return false;
+  return static_cast<int128>(kNanosecondsPerSecond) * c.rate_denominator <= static_cast<int128>(h) * c.rate_numerator &&
+         static_cast<int128>(k) * h >= c.latency_ns;
+}
+
+// Whether a participant downstream of q reads one of its outputs (waits for it, acts after it).
+bool read_downstream(const std::vector<RosterEntry>& roster, const RosterEntry& q, TopicMask shared) {
   return std::ranges::any_of(roster, [&](const RosterEntry& r) {
     return &r != &q && (q.outputs & r.inputs) != 0 && is_upstream(q, r.stage, r.inputs, r.outputs, shared);
   });
 }
-}  // namespace
 
-bool master_needs_ack(const std::vector<RosterEntry>& roster, std::size_t i, SimTime h, std::uint64_t k) {
-  return !covered(roster, i, shared_outputs(roster), h, k);
+// Rule 6: an undeclared q that takes its steps from the data, publishes no TendonCommand and whose outputs only
+// downstream readers read (through its StepAcks), one at least. The physics needs nothing of it.
+bool unheard(const Clock& clock, const RosterEntry& q, TopicMask shared) {
+  if (q.cadence.declared() || (q.outputs & mask_of(DataTopic::tendon_command)) != 0) return false;
+  if (step_source_of(clock, q).kind == StepSource::Kind::clocks) return false;
+  const bool all_downstream = std::ranges::all_of(clock.roster, [&](const RosterEntry& r) {
+    return &r == &q || (q.outputs & r.inputs) == 0 || is_upstream(q, r.stage, r.inputs, r.outputs, shared);
+  });
+  return all_downstream && read_downstream(clock.roster, q, shared);
 }
 
-bool acks_needed(const std::vector<RosterEntry>& roster, std::size_t i, SimTime h, std::uint64_t k) {
-  if (master_needs_ack(roster, i, h, k)) return true;
-  const TopicMask shared = shared_outputs(roster);
-  return std::ranges::any_of(roster, [&](const RosterEntry& p) {
-    return needs_ack(roster[i], p.stage, p.inputs, p.outputs, shared);
+// The physics knows that roster[i] has ended step k once it has its StepAck(k) or roster[i] is covered at k
+// (rule 5): it publishes in step k, and the physics counts that sample (TendonCommand) or a participant downstream
+// of it waits for it (reads it, acts after it); or (rule 6) the physics needs nothing of it. The physics knows
+// when that downstream one ended step k in turn: by its StepAck, or because it is covered itself.
+bool covered(const Clock& clock, std::size_t i, TopicMask shared, std::uint64_t k) {
+  const RosterEntry& q = clock.roster[i];
+  if (unheard(clock, q, shared)) return true;
+  if (!q.cadence.declared() || !publishes_in(q.cadence, clock.step_ns, k)) return false;
+  if ((q.outputs & mask_of(DataTopic::tendon_command)) != 0) return true;
+  return read_downstream(clock.roster, q, shared);
+}
+}  // namespace
+
+bool master_needs_ack(const Clock& clock, std::size_t i) {
+  return !covered(clock, i, shared_outputs(clock.roster), clock.step);
+}
+
+bool acks_needed(const Clock& clock, std::size_t i) {
+  if (master_needs_ack(clock, i)) return true;
+  const TopicMask shared = shared_outputs(clock.roster);
+  return std::ranges::any_of(clock.roster, [&](const RosterEntry& p) {
+    return needs_ack(clock.roster[i], p.stage, p.inputs, p.outputs, shared);
+  });
+}
+
+bool master_needs_no_more_acks(const Clock& clock) {
+  const TopicMask shared = shared_outputs(clock.roster);
+  return std::ranges::all_of(clock.roster, [&](const RosterEntry& q) {
+    if (unheard(clock, q, shared)) return true;
+    if (!publishes_from(q.cadence, clock.step_ns, clock.step)) return false;
+    return (q.outputs & mask_of(DataTopic::tendon_command)) != 0 || read_downstream(clock.roster, q, shared);
   });
 }
 
@@ -146,7 +205,7 @@ std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks) 
   std::vector<std::string> missing;
   for (std::size_t i = 0; i < clock.roster.size(); ++i) {
     const RosterEntry& q = clock.roster[i];
-    if (!has_ack(acks, q.name, clock.step) && master_needs_ack(clock.roster, i, clock.step_ns, clock.step)) {
+    if (!has_ack(acks, q.name, clock.step) && master_needs_ack(clock, i)) {
       missing.push_back(q.name);
     }
   }
@@ -161,27 +220,29 @@ const RosterEntry* find_in_roster(const Clock& clock, const std::string& name) {
 }
 
 namespace {
-// q's counts at the end of `step` (rules 3, 5): declared, else its StepAck(step)'s, else zero.
-TopicCounts counts_at(const RosterEntry& q, const AckTable& acks, SimTime h, std::uint64_t step) {
-  if (q.cadence.declared()) return declared_counts(q, h, step);
-  if (const auto it = acks.find(q.name); it != acks.end() && it->second.step == step) return it->second.counts;
+// q's counts at the end of step k (rules 3, 5, 6): declared, else its StepAck(k)'s, else (or unheard) zero.
+TopicCounts counts_at(const Clock& clock, const RosterEntry& q, const AckTable& acks, TopicMask shared) {
+  if (q.cadence.declared()) return declared_counts(q, clock.step_ns, clock.step);
+  if (unheard(clock, q, shared)) return {};  // the same whether its StepAck came or not: every run alike
+  if (const auto it = acks.find(q.name); it != acks.end() && it->second.step == clock.step) return it->second.counts;
   return {};
 }
 }  // namespace
 
-std::vector<TopicCounts> step_counts(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h,
-                                     std::uint64_t step) {
+std::vector<TopicCounts> step_counts(const Clock& clock, const AckTable& acks) {
+  const TopicMask shared = shared_outputs(clock.roster);
   std::vector<TopicCounts> counts;
-  counts.reserve(roster.size());
-  for (const RosterEntry& q : roster) counts.push_back(counts_at(q, acks, h, step));
+  counts.reserve(clock.roster.size());
+  for (const RosterEntry& q : clock.roster) counts.push_back(counts_at(clock, q, acks, shared));
   return counts;
 }
 
 // No allocation: the physics evaluates it at every wake while it waits for a step.
-TopicCounts step_totals(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h, std::uint64_t step) {
+TopicCounts step_totals(const Clock& clock, const AckTable& acks) {
+  const TopicMask shared = shared_outputs(clock.roster);
   TopicCounts sum{};
-  for (const RosterEntry& q : roster) {
-    const TopicCounts c = counts_at(q, acks, h, step);
+  for (const RosterEntry& q : clock.roster) {
+    const TopicCounts c = counts_at(clock, q, acks, shared);
     for (std::size_t x = 0; x < kDataTopicCount; ++x) sum[x] += c[x];
   }
   return sum;
@@ -193,25 +254,6 @@ bool state_grid_holds_steps(const RateGrid& state_grid, SimTime h) {
   if (h <= 0) return false;
   const int128 period_scaled = static_cast<int128>(kNanosecondsPerSecond) * state_grid.denominator();
   return static_cast<int128>(h) * state_grid.numerator() % period_scaled == 0;
-}
-
-StepSource step_source(const Clock& first, const std::string& name) {
-  if (!first.lockstep || first.step_ns <= 0) return {};
-  const RosterEntry* p = find_in_roster(first, name);
-  if (!p) return {};
-  const TopicMask shared = shared_outputs(first.roster);
-  const bool counted = std::ranges::all_of(first.roster, [&](const RosterEntry& q) {
-    return &q == p || (q.outputs & p->inputs) == 0 || q.cadence.declared() ||
-           is_upstream(q, p->stage, p->inputs, p->outputs, shared);
-  });
-  if (!counted) return {};
-  if (first.state_at_every_step && (p->inputs & mask_of(DataTopic::robot_state)) != 0) {
-    return {StepSource::Kind::states, ""};
-  }
-  for (const RosterEntry& q : first.roster) {
-    if (&q != p && needs_ack(q, p->stage, p->inputs, p->outputs, shared)) return {StepSource::Kind::upstream_acks, q.name};
-  }
-  return {};
 }
 
 Clock clock_at(const Clock& first, std::uint64_t k, std::uint64_t state_count) {

@@ -50,6 +50,11 @@
 //     same Clock the physics publishes as far as the participant reads it. It cannot miss a step: it takes the
 //     states in order from its queue, and an upstream's StepAck(k+1) waits for its own step k. The physics'
 //     Status finished ends its run. One delivery less per step (the demo's sensing, planner and controller).
+//     So the physics need not know when such a participant q ended step k, if it publishes no TendonCommand and
+//     every reader of its outputs is downstream of it (waits for its StepAck, so nobody reads q's counts from
+//     the Clock; they are 0 there): q is covered (rule 5) once one such reader exists. When every participant is
+//     covered at every later step (master_needs_no_more_acks), the physics deletes its StepAck reader (the demo's
+//     planner then sends its StepAcks to the controller only).
 //  The last Clock has end_of_run = true (t_K = duration): nobody acts on it; participants finish.
 // Data from participants of the same or a higher stage is counted through the roster counts of the Clock
 // (their output of earlier steps): a stage-2 controller learns that way how many ModelUpdates a stage-2
@@ -94,10 +99,13 @@ TopicCounts declared_counts(const RosterEntry& q, SimTime h, std::uint64_t k);
 
 // True if a participant of this stage, inputs and outputs must wait for q's StepAck (rules 2 and 5).
 bool needs_ack(const RosterEntry& q, std::int16_t stage, TopicMask inputs, TopicMask outputs, TopicMask shared);
-// True if the physics must wait for the StepAck(k) of roster[i] (rules 3 and 5), with macro steps of h [ns].
-bool master_needs_ack(const std::vector<RosterEntry>& roster, std::size_t i, SimTime h, std::uint64_t k);
-// True if anyone in the run (the physics or a roster participant) waits for the StepAck(k) of roster[i].
-bool acks_needed(const std::vector<RosterEntry>& roster, std::size_t i, SimTime h, std::uint64_t k);
+// True if the physics must wait for the StepAck(k) of clock.roster[i] at k = clock.step (rules 3, 5 and 6).
+bool master_needs_ack(const Clock& clock, std::size_t i);
+// True if anyone in the run (the physics or a roster participant) waits for the StepAck(k) of clock.roster[i].
+bool acks_needed(const Clock& clock, std::size_t i);
+// True if the physics needs no StepAck at step clock.step or later (rules 5, 6): every participant is covered
+// at every later step. It then deletes its StepAck reader.
+bool master_needs_no_more_acks(const Clock& clock);
 
 // Counts a participant of stage `stage` must have received at step clock.step before acting (rule 2).
 // Upstream participants without StepAck(k) yet count with their roster counts; call missing_acks() first.
@@ -114,12 +122,12 @@ std::vector<std::string> missing_acks(const Clock& clock, const AckTable& acks);
 // The roster entry for `name`, or nullptr.
 const RosterEntry* find_in_roster(const Clock& clock, const std::string& name);
 
-// Each roster participant's counts at the end of `step` (rules 3, 5): declared_counts if it declares a cadence,
-// else those of its StepAck(step); a participant without either counts zero.
-std::vector<TopicCounts> step_counts(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h,
-                                     std::uint64_t step);
+// Each roster participant's counts at the end of step clock.step (rules 3, 5, 6): declared_counts if it declares a
+// cadence, else those of its StepAck(step); a participant without either, and one the physics does not hear from
+// (rule 6: nobody reads its counts from the Clock), counts zero.
+std::vector<TopicCounts> step_counts(const Clock& clock, const AckTable& acks);
 // Sums step_counts over the roster.
-TopicCounts step_totals(const std::vector<RosterEntry>& roster, const AckTable& acks, SimTime h, std::uint64_t step);
+TopicCounts step_totals(const Clock& clock, const AckTable& acks);
 
 // True if a RobotState stamped t_k exists at every step k: the state grid holds every multiple of h [ns] > 0.
 bool state_grid_holds_steps(const RateGrid& state_grid, SimTime h);

@@ -579,7 +579,7 @@ std::optional<RunResult> LockstepParticipant::acknowledge(const Clock& clock) {
   if (!clock.lockstep) return std::nullopt;
   const auto me = std::ranges::find(clock.roster, options_.name, &RosterEntry::name);  // there: check_clock
   if (me != clock.roster.end() &&
-      !acks_needed(clock.roster, static_cast<std::size_t>(me - clock.roster.begin()), clock.step_ns, clock.step)) {
+      !acks_needed(clock, static_cast<std::size_t>(me - clock.roster.begin()))) {
     return std::nullopt;
   }
   StepAck ack;

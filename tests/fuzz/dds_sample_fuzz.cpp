@@ -94,7 +94,7 @@ void check_lockstep(cosim::Inbox& inbox) {
   (void)cosim::missing_acks(clock, inbox.acks, 2, inputs, outputs);
   const auto all = cosim::missing_acks(clock, inbox.acks);
   if (all.size() > clock.roster.size()) std::abort();
-  (void)cosim::step_totals(clock.roster, inbox.acks, clock.step_ns, clock.step);
+  (void)cosim::step_totals(clock, inbox.acks);
   const int hops = cosim::critical_path_hops(clock.roster);
   if (hops < 0 || (clock.roster.empty() && hops != 0)) std::abort();
   (void)cosim::describe_roster(clock.roster);

@@ -30,6 +30,8 @@ struct Outcomes {
   RunResult master, sensor, controller;
   int sensor_acks = 0, controller_acks = 0;  // StepAcks each published
   int sensor_clocks = 0;                     // Clocks delivered to the sensor
+  int physics_acks = 0;                      // StepAcks delivered to the physics
+  bool physics_dropped_acks = false;         // the physics deleted its StepAck reader
   MasterCounters counters;
   Recorded recorded;
   std::vector<RobotState> states;
@@ -103,6 +105,39 @@ class ClockDeliveries final : public Transport {
   std::unique_ptr<Transport> inner_;
   int& count_;
   bool hide_states_;
+};
+
+// What a participant's transport saw of the StepAcks: those delivered after its first Clock, and unsubscribe().
+struct AckCounts {
+  std::atomic<int> clocks{0}, acks{0}, acks_after_step_0{0};
+  std::atomic<bool> unsubscribed{false};
+};
+
+// Counts into `counts` (which outlives the participant that owns this transport).
+class CountingAcks final : public Transport {
+ public:
+  CountingAcks(std::unique_ptr<Transport> inner, AckCounts& counts) : inner_(std::move(inner)), counts_(counts) {}
+  void advertise(Topic topic) override { inner_->advertise(topic); }
+  void subscribe(Topic topic, Handler handler) override {
+    if (topic != Topic::step_ack && topic != Topic::clock) return inner_->subscribe(topic, std::move(handler));
+    inner_->subscribe(topic, [this, topic, handler = std::move(handler)](Message&& m) {
+      if (topic == Topic::clock) counts_.clocks += 1;
+      if (topic == Topic::step_ack) counts_.acks += 1;
+      if (topic == Topic::step_ack && std::get<StepAck>(m).step > 0) counts_.acks_after_step_0 += 1;
+      handler(std::move(m));
+    });
+  }
+  void unsubscribe(Topic topic) override {
+    if (topic == Topic::step_ack) counts_.unsubscribed = true;
+    inner_->unsubscribe(topic);
+  }
+  void publish(const Message& message) override { inner_->publish(message); }
+  bool flush(std::chrono::milliseconds timeout) override { return inner_->flush(timeout); }
+  void close() override { inner_->close(); }
+
+ private:
+  std::unique_ptr<Transport> inner_;
+  AckCounts& counts_;
 };
 
 ParticipantOptions sensor_options(std::chrono::milliseconds timeout) {
@@ -195,13 +230,16 @@ Outcomes run_scenario(const Scenario& s) {
         },
         [&] { return s.controller_stops_at >= 0 && k_seen >= static_cast<std::uint64_t>(s.controller_stops_at); });
   });
+  AckCounts physics_acks;
   {
-    ClockMaster master(bus.connect("physics"), mo);
+    ClockMaster master(std::make_unique<CountingAcks>(bus.connect("physics"), physics_acks), mo);
     out.master = master.run(plant, nullptr);
     out.counters = master.counters();
   }
   sensor.join();
   controller.join();
+  out.physics_acks = physics_acks.acks;
+  out.physics_dropped_acks = physics_acks.unsubscribed;
   return out;
 }
 
@@ -293,6 +331,32 @@ TEST(LockstepRun, ADeclaredParticipantAcksTheStepsItPublishesNothingIn) {
   EXPECT_EQ(o.controller_acks, 3);
   EXPECT_EQ(o.sensor_acks, 0);
   EXPECT_EQ(o.counters.commands_received, 17u);
+}
+
+// Rules 5, 6: once every participant is covered at every later step, the physics deletes its StepAck reader: at
+// step 0 with the declared sensor and controller; after the controller's three acks with 30 ms of latency. Not
+// when the sensor is undeclared (it acks every step).
+TEST(LockstepRun, ThePhysicsStopsReadingStepAcksWhenNoneIsNeededAgain) {
+  Scenario s;
+  s.duration = 200'000'000;
+  s.declare = true;
+  const Outcomes now = run_scenario(s);
+  ASSERT_EQ(now.master.outcome, RunOutcome::finished) << now.master.message;
+  EXPECT_TRUE(now.physics_dropped_acks);
+  EXPECT_EQ(now.physics_acks, 0);
+  s.controller_latency = 30'000'000;
+  const Outcomes late = run_scenario(s);
+  ASSERT_EQ(late.master.outcome, RunOutcome::finished) << late.master.message;
+  EXPECT_TRUE(late.physics_dropped_acks);
+  EXPECT_EQ(late.controller_acks, 3);
+  EXPECT_EQ(late.physics_acks, 3);
+  EXPECT_EQ(late.counters.commands_received, 17u);
+  s.declare = false;
+  s.controller_latency = 0;
+  const Outcomes acked = run_scenario(s);
+  ASSERT_EQ(acked.master.outcome, RunOutcome::finished) << acked.master.message;
+  EXPECT_FALSE(acked.physics_dropped_acks);
+  EXPECT_GE(acked.physics_acks, 40);  // the sensor's and the controller's, every step
 }
 
 // A TendonCommand from a writer outside the roster is applied (with a warning) but not counted: it must not make
@@ -813,38 +877,6 @@ TEST(LockstepRunStages, ASameStageReaderSeesTheOutputOfTheStepBefore) {
                            "seed " + std::to_string(seed));
   }
 }
-
-// What a participant's transport saw of the StepAcks: those delivered after its first Clock, and unsubscribe().
-struct AckCounts {
-  std::atomic<int> clocks{0}, acks_after_step_0{0};
-  std::atomic<bool> unsubscribed{false};
-};
-
-// Counts into `counts` (which outlives the participant that owns this transport).
-class CountingAcks final : public Transport {
- public:
-  CountingAcks(std::unique_ptr<Transport> inner, AckCounts& counts) : inner_(std::move(inner)), counts_(counts) {}
-  void advertise(Topic topic) override { inner_->advertise(topic); }
-  void subscribe(Topic topic, Handler handler) override {
-    if (topic != Topic::step_ack && topic != Topic::clock) return inner_->subscribe(topic, std::move(handler));
-    inner_->subscribe(topic, [this, topic, handler = std::move(handler)](Message&& m) {
-      if (topic == Topic::clock) counts_.clocks += 1;
-      if (topic == Topic::step_ack && std::get<StepAck>(m).step > 0) counts_.acks_after_step_0 += 1;
-      handler(std::move(m));
-    });
-  }
-  void unsubscribe(Topic topic) override {
-    if (topic == Topic::step_ack) counts_.unsubscribed = true;
-    inner_->unsubscribe(topic);
-  }
-  void publish(const Message& message) override { inner_->publish(message); }
-  bool flush(std::chrono::milliseconds timeout) override { return inner_->flush(timeout); }
-  void close() override { inner_->close(); }
-
- private:
-  std::unique_ptr<Transport> inner_;
-  AckCounts& counts_;
-};
 
 // A participant without an upstream in the run's roster (the sensor: nobody below it publishes its inputs or shares
 // its outputs) drops its StepAck reader at the first Clock and gets no StepAck after it; the controller, whose

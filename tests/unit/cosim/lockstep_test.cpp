@@ -35,6 +35,12 @@ Clock clock_at(std::uint64_t k) {
   return c;
 }
 
+// The same Clock at step k.
+Clock at_step(Clock c, std::uint64_t k) {
+  c.step = k;
+  return c;
+}
+
 StepAck ack(const std::string& who, std::uint64_t k, std::size_t topic, std::uint64_t n) {
   StepAck a;
   a.participant = who;
@@ -126,7 +132,7 @@ TEST(Lockstep, PhysicsSumsEveryAckOfTheStep) {
   AckTable acks;
   acks["controller"] = ack("controller", 5, kCmd, 5);
   acks["trainer"] = ack("trainer", 4, kCmd, 100);  // stale: ignored
-  EXPECT_EQ(step_totals(c.roster, acks, 10'000'000, 5)[kCmd], 5u);
+  EXPECT_EQ(step_totals(at_step(c, 5), acks)[kCmd], 5u);
 }
 
 constexpr SimTime kH = 10'000'000;  // [ns] 10 ms macro steps
@@ -216,19 +222,19 @@ TEST(Lockstep, ADeclaredUpstreamIsCountedWithoutItsAck) {
   EXPECT_EQ(required_counts(c, acks, 2, kControllerIn, kCommandOut)[kPose], 6u);
   // the physics needs neither: sensing's poses are the controller's input, and the controller acks
   EXPECT_EQ(missing_acks(c, none), (std::vector<std::string>{"planner", "controller"}));
-  EXPECT_FALSE(acks_needed(c.roster, 1, kH, 5));
-  EXPECT_TRUE(acks_needed(c.roster, 0, kH, 5));  // the controller waits for the planner's
+  EXPECT_FALSE(acks_needed(at_step(c, 5), 1));
+  EXPECT_TRUE(acks_needed(at_step(c, 5), 0));  // the controller waits for the planner's
 }
 
 TEST(Lockstep, TheDemosSensingAndControllerSendNoAcks) {
   const Clock c = tracking_clock(5, true, true);
   const AckTable none;
   EXPECT_EQ(missing_acks(c, none), std::vector<std::string>{"planner"});  // the planner's Setpoints are not declared
-  EXPECT_EQ(step_totals(c.roster, none, kH, 5)[kCmd], 6u);  // the controller's commands of steps 0..5
-  EXPECT_FALSE(acks_needed(c.roster, 1, kH, 5));
-  EXPECT_FALSE(acks_needed(c.roster, 2, kH, 5));
-  EXPECT_TRUE(acks_needed(c.roster, 0, kH, 5));
-  const std::vector<TopicCounts> counts = step_counts(c.roster, none, kH, 5);
+  EXPECT_EQ(step_totals(at_step(c, 5), none)[kCmd], 6u);  // the controller's commands of steps 0..5
+  EXPECT_FALSE(acks_needed(at_step(c, 5), 1));
+  EXPECT_FALSE(acks_needed(at_step(c, 5), 2));
+  EXPECT_TRUE(acks_needed(at_step(c, 5), 0));
+  const std::vector<TopicCounts> counts = step_counts(at_step(c, 5), none);
   EXPECT_EQ(counts[1][kPose], 6u);
   EXPECT_EQ(counts[2][kCmd], 6u);
   EXPECT_EQ(counts[0][static_cast<std::size_t>(DataTopic::setpoint)], 0u);  // no ack yet, not declared
@@ -239,7 +245,7 @@ TEST(Lockstep, ADeclaredParticipantThatNobodyDownstreamAcksForIsWaitedFor) {
   Clock c = tracking_clock(5, true, true);
   c.roster.erase(c.roster.begin() + 2);
   EXPECT_EQ(missing_acks(c, AckTable{}), (std::vector<std::string>{"planner", "sensing"}));
-  EXPECT_TRUE(acks_needed(c.roster, 1, kH, 5));
+  EXPECT_TRUE(acks_needed(at_step(c, 5), 1));
   // with the declared controller back, its commands, which wait for the poses, tell the physics
   EXPECT_EQ(missing_acks(tracking_clock(5, true, true), AckTable{}), std::vector<std::string>{"planner"});
 }
@@ -251,15 +257,15 @@ TEST(Lockstep, ADeclaredParticipantAcksTheStepsInWhichItPublishesNothing) {
   c.roster[2].cadence.latency_ns = 30'000'000;
   for (std::uint64_t k = 0; k < 6; ++k) {
     c.step = k;
-    EXPECT_EQ(acks_needed(c.roster, 2, kH, k), k < 3) << "step " << k;
-    EXPECT_EQ(master_needs_ack(c.roster, 2, kH, k), k < 3) << "step " << k;
-    EXPECT_FALSE(acks_needed(c.roster, 1, kH, k)) << "step " << k;  // the controller waited for its poses
+    EXPECT_EQ(acks_needed(at_step(c, k), 2), k < 3) << "step " << k;
+    EXPECT_EQ(master_needs_ack(at_step(c, k), 2), k < 3) << "step " << k;
+    EXPECT_FALSE(acks_needed(at_step(c, k), 1)) << "step " << k;  // the controller waited for its poses
   }
   // a sensor at 50 Hz publishes every other step: it acks the others
   c.roster[2].cadence.latency_ns = 0;
   c.roster[1].cadence = cadence(CadenceKind::every_instant, 50.0, 0);
-  EXPECT_FALSE(acks_needed(c.roster, 1, kH, 4));
-  EXPECT_TRUE(acks_needed(c.roster, 1, kH, 5));
+  EXPECT_FALSE(acks_needed(at_step(c, 4), 1));
+  EXPECT_TRUE(acks_needed(at_step(c, 5), 1));
 }
 
 TEST(Lockstep, ADeclaredUpstreamThatReadsASharedOutputStillAcks) {
@@ -273,7 +279,7 @@ TEST(Lockstep, ADeclaredUpstreamThatReadsASharedOutputStillAcks) {
   EXPECT_EQ(missing_acks(c, AckTable{}, 1, kStateIn, kPoseOut), std::vector<std::string>{"planner"});
   // the controller reads the planner's Setpoints only: counted from the declaration
   EXPECT_FALSE(needs_ack(c.roster[0], 2, kControllerIn, kCommandOut, shared));
-  EXPECT_TRUE(acks_needed(c.roster, 0, kH, 5));
+  EXPECT_TRUE(acks_needed(at_step(c, 5), 0));
 }
 
 // Rule 6: a state stamped t_k at every step needs every multiple of h on the state grid.
@@ -334,7 +340,7 @@ TEST(Lockstep, TheClockAtAStateCountsTheDeclaredOutputOfTheStepBefore) {
   first.roster[1].counts = {};
   first.roster[2].counts = {};
   first.roster[2].cadence.latency_ns = 20'000'000;  // commands from step 2 on
-  const Clock c = clock_at(first, 7, 8);
+  const Clock c = cosim::clock_at(first, 7, 8);
   EXPECT_EQ(c.step, 7u);
   EXPECT_EQ(c.sim_time_ns, 7 * kH);
   EXPECT_EQ(c.step_ns, kH);
@@ -343,7 +349,48 @@ TEST(Lockstep, TheClockAtAStateCountsTheDeclaredOutputOfTheStepBefore) {
   EXPECT_EQ(c.roster[1].counts[kPose], 7u);  // steps 0..6
   EXPECT_EQ(c.roster[2].counts[kCmd], 5u);   // steps 2..6
   EXPECT_EQ(c.roster[0].counts, TopicCounts{});  // undeclared: the first Clock's
-  EXPECT_EQ(clock_at(first, 1, 2).roster[1].counts[kPose], 1u);
+  EXPECT_EQ(cosim::clock_at(first, 1, 2).roster[1].counts[kPose], 1u);
+}
+
+// Rule 6: the demo's planner steps on the states and only the downstream controller reads its Setpoints (through
+// its StepAcks): the physics needs nothing of it, and counts it 0 whether its StepAck came or not.
+TEST(Lockstep, AParticipantSteppingOnTheDataReadOnlyDownstreamIsNotWaitedFor) {
+  Clock c = tracking_clock(5, true, true);
+  c.lockstep = true;
+  c.state_at_every_step = true;
+  constexpr auto kSetpoint = static_cast<std::size_t>(DataTopic::setpoint);
+  EXPECT_TRUE(missing_acks(c, AckTable{}).empty());
+  EXPECT_FALSE(master_needs_ack(c, 0));
+  EXPECT_TRUE(acks_needed(c, 0));  // the controller's
+  AckTable acks;
+  acks["planner"] = ack("planner", 5, kSetpoint, 6);
+  EXPECT_EQ(step_counts(c, acks)[0], TopicCounts{});
+  EXPECT_EQ(step_counts(c, AckTable{})[0], TopicCounts{});
+  // every participant covered at every step from 0: the physics needs no StepAck again
+  EXPECT_TRUE(master_needs_no_more_acks(at_step(c, 0)));
+  // a controller with 30 ms of latency acks steps 0..2
+  Clock late = c;
+  late.roster[2].cadence.latency_ns = 30'000'000;
+  for (std::uint64_t k = 0; k < 5; ++k) EXPECT_EQ(master_needs_no_more_acks(at_step(late, k)), k >= 3) << "step " << k;
+  // a 50 Hz sensor acks every other step, forever
+  Clock slow = c;
+  slow.roster[1].cadence = cadence(CadenceKind::every_instant, 50.0, 0);
+  EXPECT_FALSE(master_needs_no_more_acks(at_step(slow, 100)));
+  // the planner stepping on the Clocks, a reader of its Setpoints that is not downstream, one of its
+  // TendonCommands, or nobody reading its Setpoints: the physics waits for its StepAck
+  Clock clocked = c;
+  clocked.state_at_every_step = false;
+  EXPECT_TRUE(master_needs_ack(clocked, 0));
+  Clock beside = c;
+  beside.roster.push_back(RosterEntry{"logger", 0, mask_of(DataTopic::setpoint), 0, {}});
+  EXPECT_TRUE(master_needs_ack(beside, 0));
+  Clock commanding = c;
+  commanding.roster[0].outputs |= kCommandOut;
+  EXPECT_TRUE(master_needs_ack(commanding, 0));
+  Clock unread = c;
+  unread.roster[2].inputs = kPoseOut;
+  EXPECT_TRUE(master_needs_ack(unread, 0));
+  EXPECT_FALSE(master_needs_no_more_acks(at_step(unread, 0)));
 }
 
 TEST(Lockstep, DescribesTheRoster) {
