@@ -151,6 +151,17 @@ bool covered(const Clock& clock, std::size_t i, TopicMask shared, std::uint64_t 
 }
 }  // namespace
 
+bool ack_in_setpoints(const Clock& first, const std::string& name) {
+  const RosterEntry* q = find_in_roster(first, name);
+  constexpr TopicMask kSetpoint = mask_of(DataTopic::setpoint);
+  if (!q || q->outputs != kSetpoint) return false;
+  const TopicMask shared = shared_outputs(first.roster);
+  if ((shared & kSetpoint) != 0 || !unheard(first, *q, shared)) return false;
+  return std::ranges::all_of(first.roster, [&](const RosterEntry& p) {
+    return &p == q || !needs_ack(*q, p.stage, p.inputs, p.outputs, shared) || (p.inputs & kSetpoint) != 0;
+  });
+}
+
 bool master_needs_ack(const Clock& clock, std::size_t i) {
   return !covered(clock, i, shared_outputs(clock.roster), clock.step);
 }

@@ -55,6 +55,11 @@
 //     the Clock; they are 0 there): q is covered (rule 5) once one such reader exists. When every participant is
 //     covered at every later step (master_needs_no_more_acks), the physics deletes its StepAck reader (the demo's
 //     planner then sends its StepAcks to the controller only).
+//  7. A participant whose only output is Setpoint, of which it is the only writer, may let its last Setpoint of
+//     step k stand for its StepAck(k) (Setpoint.ends_step; counts: that Setpoint's seq + 1), when everyone who
+//     waits for its StepAck reads Setpoints and the physics needs nothing of it (rule 6): ack_in_setpoints. In
+//     a step in which it publishes no Setpoint it sends its StepAck. The demo's planner then sends none while
+//     it plans.
 //  The last Clock has end_of_run = true (t_K = duration): nobody acts on it; participants finish.
 // Data from participants of the same or a higher stage is counted through the roster counts of the Clock
 // (their output of earlier steps): a stage-2 controller learns that way how many ModelUpdates a stage-2
@@ -139,6 +144,9 @@ struct StepSource {
   std::string upstream;  // upstream_acks: the participant whose StepAck(k) starts step k
 };
 StepSource step_source(const Clock& first, const std::string& name);
+
+// True if the roster participant `name` lets its last Setpoint of a step stand for its StepAck (rule 7).
+bool ack_in_setpoints(const Clock& first, const std::string& name);
 
 // The Clock of step k >= 1 as a participant of rule 6 reads it, from the first Clock and the number of states
 // published up to t_k = k h (the state stamped t_k included; 0 for a participant that reads no state): the declared

@@ -72,6 +72,7 @@ struct Setpoint {
   std::uint64_t seq = 0;
   SimTime sim_time_ns = 0;             // [ns]
   std::array<double, 3> position{};    // [m] world frame
+  bool ends_step = false;              // lockstep: its writer's last Setpoint of the step, for its StepAck (rule 7)
 };
 
 struct ModelUpdate {

@@ -86,7 +86,12 @@ void StepOutputs::publish(Setpoint m) {
   m.robot_id = options_->robot_id;
   m.seq = next_seq(DataTopic::setpoint);
   m.sim_time_ns = t_;
-  transport_->publish(Message(std::move(m)));
+  if (held_setpoint_) {  // rule 7: the step's last one goes out when the step ends, with ends_step
+    if (*held_setpoint_) transport_->publish(Message(std::move(**held_setpoint_)));
+    *held_setpoint_ = std::move(m);
+  } else {
+    transport_->publish(Message(std::move(m)));
+  }
   sent(DataTopic::setpoint);
 }
 
@@ -330,6 +335,7 @@ std::optional<RunResult> LockstepParticipant::await_step_in_data(const std::func
   const auto got_step = [&] {
     failure = peer_failure();
     if (failure) return true;
+    take_acks_from_setpoints(k, t);
     if (from_states) {
       for (const Received& r : inbox_.data[static_cast<std::size_t>(DataTopic::robot_state)]) {
         const auto& s = std::get<RobotState>(r.message);
@@ -466,6 +472,7 @@ std::optional<RunResult> LockstepParticipant::await_inputs(const Clock& clock,
   const auto inputs_complete = [&] {
     failure = peer_failure();
     if (failure) return true;
+    take_acks_from_setpoints(clock.step, clock.sim_time_ns);
     missing = missing_acks(clock, inbox_.acks, options_.stage, inputs_, outputs_);
     if (!missing.empty()) return false;
     required = required_counts(clock, inbox_.acks, options_.stage, inputs_, outputs_);
@@ -518,9 +525,16 @@ std::optional<RunResult> LockstepParticipant::act(const Clock& clock, const Step
   }
   if (!due) return std::nullopt;
   StepInputs in = take_inputs(clock, due_time);
-  StepOutputs out(*transport_, options_, published_, health_, clock.sim_time_ns, clock.step_ns);
+  StepOutputs out(*transport_, options_, published_, health_, clock.sim_time_ns, clock.step_ns,
+                  ack_in_setpoints_ ? &held_setpoint_ : nullptr);
   try {
     on_step(in, out);
+    if (held_setpoint_) {  // rule 7: the step's last Setpoint, for its StepAck
+      held_setpoint_->ends_step = true;
+      transport_->publish(Message(std::move(*held_setpoint_)));
+      held_setpoint_.reset();
+      acked_in_setpoint_ = true;
+    }
   } catch (const std::exception& e) {
     return fail("step " + std::to_string(clock.step) + " at t = " + std::to_string(to_seconds(clock.sim_time_ns)) +
                     " s: " + e.what(),
@@ -541,6 +555,25 @@ std::optional<RunResult> LockstepParticipant::drop_unneeded_acks(const Clock& cl
     return fail(std::string("transport failure: ") + e.what(), steps_);
   }
   return std::nullopt;
+}
+
+// Rule 7: the upstream's Setpoint of step k with ends_step stands for its StepAck(k), its counts that Setpoint's
+// seq + 1 (Setpoint is its only output).
+void LockstepParticipant::take_acks_from_setpoints(std::uint64_t k, SimTime t) {
+  if (!setpoint_acker_) return;
+  const auto it = inbox_.acks.find(*setpoint_acker_);
+  if (it != inbox_.acks.end() && it->second.step >= k) return;
+  for (const Received& r : inbox_.data[static_cast<std::size_t>(DataTopic::setpoint)]) {
+    const auto& s = std::get<Setpoint>(r.message);
+    if (!s.ends_step || s.sim_time_ns != t) continue;
+    StepAck ack;
+    ack.robot_id = options_.robot_id;
+    ack.participant = *setpoint_acker_;
+    ack.step = k;
+    ack.counts[static_cast<std::size_t>(DataTopic::setpoint)] = s.seq + 1;
+    inbox_.acks[*setpoint_acker_] = std::move(ack);
+    return;
+  }
 }
 
 // Rule 6: a participant whose data tell it all that its Clocks would deletes its Clock reader (one delivery less
@@ -577,6 +610,10 @@ std::optional<RunResult> LockstepParticipant::check_cadence(const Clock& clock) 
 // Lockstep: the StepAck of this step, with the counts of everything published so far, if anyone waits for it
 std::optional<RunResult> LockstepParticipant::acknowledge(const Clock& clock) {
   if (!clock.lockstep) return std::nullopt;
+  if (acked_in_setpoint_) {  // rule 7: its last Setpoint said it
+    acked_in_setpoint_ = false;
+    return std::nullopt;
+  }
   const auto me = std::ranges::find(clock.roster, options_.name, &RosterEntry::name);  // there: check_clock
   if (me != clock.roster.end() &&
       !acks_needed(clock, static_cast<std::size_t>(me - clock.roster.begin()))) {
@@ -634,6 +671,15 @@ RunResult LockstepParticipant::run(const StepFunction& on_step, const std::funct
       acks_needed_checked_ = true;
       if (auto r = drop_unneeded_acks(clock)) return *r;
       if (auto r = take_steps_from_data(clock)) return *r;
+      if (clock.lockstep) {  // rule 7
+        ack_in_setpoints_ = ack_in_setpoints(clock, options_.name);
+        std::lock_guard lock(inbox_.mutex);
+        for (const RosterEntry& q : clock.roster) {
+          if (q.name != options_.name && (inputs_ & mask_of(DataTopic::setpoint)) != 0 && ack_in_setpoints(clock, q.name)) {
+            setpoint_acker_ = q.name;
+          }
+        }
+      }
     }
     watch_peers();
     if (!clock.lockstep && steady_clock::now() - last_beat_ > std::chrono::seconds(1)) {

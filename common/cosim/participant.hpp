@@ -126,8 +126,9 @@ class StepOutputs {
  private:
   friend class LockstepParticipant;
   StepOutputs(Transport& transport, const ParticipantOptions& options, TopicCounts& counts,
-              HealthCounters& health, SimTime t, SimTime h)
-      : transport_(&transport), options_(&options), counts_(&counts), health_(&health), t_(t), h_(h) {}
+              HealthCounters& health, SimTime t, SimTime h, std::optional<Setpoint>* held_setpoint)
+      : transport_(&transport), options_(&options), counts_(&counts), health_(&health), t_(t), h_(h),
+        held_setpoint_(held_setpoint) {}
   void check(DataTopic topic) const;
   void sent(DataTopic topic) { ++(*counts_)[static_cast<std::size_t>(topic)]; }
   std::uint64_t next_seq(DataTopic topic) const { return (*counts_)[static_cast<std::size_t>(topic)]; }
@@ -138,6 +139,7 @@ class StepOutputs {
   HealthCounters* health_;
   SimTime t_;
   SimTime h_;  // [ns] the step's length
+  std::optional<Setpoint>* held_setpoint_;  // rule 7: the newest Setpoint, held until the step ends; or null
 };
 
 enum class RunOutcome { finished, stopped, failed };
@@ -190,6 +192,7 @@ class LockstepParticipant {
   std::optional<RunResult> drop_unneeded_acks(const Clock& clock);  // on the first Clock
   std::optional<RunResult> take_steps_from_data(const Clock& clock);  // on the first Clock (rule 6)
   std::optional<RunResult> await_step_in_data(const std::function<bool()>& stop_requested, Clock& clock);  // rule 6
+  void take_acks_from_setpoints(std::uint64_t k, SimTime t);  // rule 7; requires inbox_.mutex
 
   std::unique_ptr<Transport> transport_;
   ParticipantOptions options_;
@@ -212,6 +215,10 @@ class LockstepParticipant {
   bool acks_needed_checked_ = false;  // the first Clock's roster was asked whether StepAcks are needed
   StepSource step_source_;             // rule 6: where the steps after Clock(0) come from
   std::optional<Clock> first_clock_;  // rule 6: Clock(0), when the steps come from the data
+  bool ack_in_setpoints_ = false;     // rule 7: its last Setpoint of a step stands for its StepAck
+  std::optional<Setpoint> held_setpoint_;  // rule 7: this step's newest Setpoint, not yet published
+  bool acked_in_setpoint_ = false;    // rule 7: this step's last Setpoint went out with ends_step
+  std::optional<std::string> setpoint_acker_;  // rule 7: the upstream whose last Setpoints stand for its StepAcks
   std::chrono::steady_clock::time_point last_beat_{};
   // who this process is
   Identity identity_;

@@ -70,6 +70,7 @@ msg::Setpoint to_idl(const cosim::Setpoint& m) {
   o.seq(m.seq);
   o.sim_time_ns(m.sim_time_ns);
   o.position(m.position);
+  o.ends_step(m.ends_step);
   return o;
 }
 
@@ -208,6 +209,7 @@ cosim::Setpoint from_idl(const msg::Setpoint& m) {
   o.seq = m.seq();
   o.sim_time_ns = m.sim_time_ns();
   o.position = m.position();
+  o.ends_step = m.ends_step();
   return o;
 }
 

@@ -785,7 +785,7 @@ struct Taken {
 
 Taken run_writer_and_reader(std::unique_ptr<Transport> writer_transport, const ParticipantOptions& writer,
                             std::unique_ptr<Transport> reader_transport, const ParticipantOptions& reader,
-                            std::unique_ptr<Transport> physics_transport) {
+                            std::unique_ptr<Transport> physics_transport, std::uint64_t every = 1) {
   MasterOptions mo;
   mo.participants = {writer.name, reader.name};
   mo.duration_ns = 300'000'000;
@@ -807,6 +807,7 @@ Taken run_writer_and_reader(std::unique_ptr<Transport> writer_transport, const P
     LockstepParticipant p(std::move(writer_transport), writer);
     const RunResult r = p.run(
         [&](const StepInputs& in, StepOutputs& out) {
+          if (in.step % every != 0) return;
           if (writer.outputs.front() == DataTopic::pose_measurement) {
             PoseMeasurement m;
             m.sample_time_ns = in.t;
@@ -875,6 +876,33 @@ TEST(LockstepRunStages, ASameStageReaderSeesTheOutputOfTheStepBefore) {
     expect_the_step_before(run_writer_and_reader(std::move(writer_transport), writer, std::move(reader_transport),
                                                  reader, bus.connect("physics")),
                            "seed " + std::to_string(seed));
+  }
+}
+
+// Rule 7: a planner that steps on the states and publishes Setpoints only, read by a downstream reader only, lets
+// its last Setpoint of a step stand for its StepAck: none at all when it publishes at every step, one in each step
+// without a Setpoint when it publishes at every other; the reader takes the planner's Setpoint of its own step.
+TEST(LockstepRunStages, ThePlannersLastSetpointOfAStepStandsForItsStepAck) {
+  for (const std::uint64_t every : {1u, 2u}) {
+    InMemoryBus bus(every);  // shuffled delivery
+    int planner_acks = 0;
+    auto planner_transport = std::make_unique<AckPublications>(bus.connect("planner"), planner_acks);
+    ParticipantOptions planner, reader;
+    planner.name = "planner";
+    planner.stage = 0;
+    planner.inputs = {DataTopic::robot_state};
+    planner.outputs = {DataTopic::setpoint};
+    reader.name = "controller";
+    reader.stage = 2;
+    reader.inputs = {DataTopic::setpoint};
+    const Taken taken = run_writer_and_reader(std::move(planner_transport), planner, bus.connect("controller"), reader,
+                                              bus.connect("physics"), every);
+    ASSERT_EQ(taken.step_times.size(), 30u);
+    for (std::size_t k = 0; k < taken.stamps.size(); ++k) {
+      ASSERT_EQ(taken.stamps[k].size(), k % every == 0 ? 1u : 0u) << "step " << k;
+      if (k % every == 0) EXPECT_EQ(taken.stamps[k][0], taken.step_times[k]) << "step " << k;
+    }
+    EXPECT_EQ(planner_acks, every == 1 ? 0 : 15) << "every " << every;
   }
 }
 

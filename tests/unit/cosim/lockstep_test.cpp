@@ -393,6 +393,34 @@ TEST(Lockstep, AParticipantSteppingOnTheDataReadOnlyDownstreamIsNotWaitedFor) {
   EXPECT_FALSE(master_needs_no_more_acks(at_step(unread, 0)));
 }
 
+// Rule 7: the demo's planner, Setpoint's only writer, its Setpoints read by the controller that waits for its
+// StepAck, the physics needing nothing of it (rule 6), lets its last Setpoint of a step stand for its StepAck.
+TEST(Lockstep, ThePlannersLastSetpointCanStandForItsStepAck) {
+  Clock c = tracking_clock(0, true, true);
+  c.lockstep = true;
+  c.state_at_every_step = true;
+  EXPECT_TRUE(ack_in_setpoints(c, "planner"));
+  EXPECT_FALSE(ack_in_setpoints(c, "sensing"));  // not a Setpoint writer
+  EXPECT_FALSE(ack_in_setpoints(c, "nobody"));
+  Clock clocked = c;  // the physics needs its StepAck
+  clocked.state_at_every_step = false;
+  EXPECT_FALSE(ack_in_setpoints(clocked, "planner"));
+  Clock two = c;  // a second Setpoint writer
+  two.roster.push_back(RosterEntry{"replayer", 3, 0, mask_of(DataTopic::setpoint), {}});
+  EXPECT_FALSE(ack_in_setpoints(two, "planner"));
+  Clock more = c;  // another output beside Setpoint
+  more.roster[0].outputs |= mask_of(DataTopic::model_update);
+  EXPECT_FALSE(ack_in_setpoints(more, "planner"));
+  // a participant that waits for its StepAck without reading Setpoints: a declared replayer of poses beside
+  // sensing, which the planner reads (a shared output: rule 2's order)
+  Clock order = c;
+  order.roster.push_back(RosterEntry{"replayer", 3, 0, kPoseOut, {}});
+  order.roster.back().cadence = cadence(CadenceKind::every_instant, 100.0, 0);
+  EXPECT_EQ(step_source(order, "planner").kind, StepSource::Kind::states);
+  EXPECT_FALSE(master_needs_ack(order, 0));
+  EXPECT_FALSE(ack_in_setpoints(order, "planner"));
+}
+
 TEST(Lockstep, DescribesTheRoster) {
   EXPECT_EQ(describe_roster(clock_at(0).roster), "sensing (stage 1), controller (stage 2), trainer (stage 2)");
   EXPECT_EQ(describe_roster({}), "nobody");
