@@ -86,6 +86,7 @@ void StepOutputs::publish(Setpoint m) {
   m.robot_id = options_->robot_id;
   m.seq = next_seq(DataTopic::setpoint);
   m.sim_time_ns = t_;
+  m.ends_step = false;   // the participant's to set (rule 7), whatever a replayed sample said
   if (held_setpoint_) {  // rule 7: the step's last one goes out when the step ends, with ends_step
     if (*held_setpoint_) transport_->publish(Message(std::move(**held_setpoint_)));
     *held_setpoint_ = std::move(m);

@@ -21,7 +21,7 @@
 // stage, inputs and outputs), then per Clock(k) of the physics: [lockstep] waits for the StepAcks of its
 // upstream and until every input of step k is in (see cosim/lockstep.hpp),
 // (rule 6: when the data say all that its Clocks would, it reads Clock(0) only and steps on the RobotStates or
-// an upstream's StepAcks),
+// an upstream's StepAcks; rule 7: a Setpoint-only writer's last Setpoint of a step may stand for its StepAck),
 // calls on_step with every input stamped <= t_k that it has not seen yet, publishes what on_step published,
 // then StepAck(k) with the cumulative counts (the caller never counts), unless it declared its output cadence and
 // nobody needs that StepAck (rule 5). A declared cadence is checked after every step: publishing other than it
