@@ -41,6 +41,12 @@ for phase in s["phases"]:
     assert count.get("softloop/RobotState") == rows(os.path.join(folder, "robot_state.csv")), (phase, count)
     if os.path.exists(os.path.join(folder, "commands.csv")):
         assert count.get("softloop/TendonCommand") == rows(os.path.join(folder, "commands.csv")), (phase, count)
+    # lockstep rules 5-7 over DDS: in a tracking phase (a state at every 10 ms step) only the planner acks, and only
+    # in the steps in which it publishes no Setpoint (it publishes at most one per step); the recorder may miss
+    # a StepAck (4 kept per writer), never add one
+    if s[phase].get("kind") == "track" and count.get("softloop/Setpoint"):
+        acks, states, setpoints = (count.get("softloop/" + t, 0) for t in ("StepAck", "RobotState", "Setpoint"))
+        assert 1 <= acks <= states - setpoints, (phase, "StepAcks", acks, "states", states, "Setpoints", setpoints)
 EOP
 # forward1 / forward2 of this training in free run on the paper's 1 N step (6 s, from rest under 1 N, as in the
 # learning study): a second of physics and two evaluations.
