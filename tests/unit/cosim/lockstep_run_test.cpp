@@ -63,39 +63,12 @@ struct Scenario {
   bool sensor_sees_state_at_every_step = true;  // false: its Clocks say otherwise, so it keeps reading them (rule 6)
 };
 
-// Counts the StepAcks a participant publishes.
-class AckPublications final : public Transport {
+// A transport that hands everything to another; the test transports below change what they need.
+class Forwarding : public Transport {
  public:
-  AckPublications(std::unique_ptr<Transport> inner, int& count) : inner_(std::move(inner)), count_(count) {}
+  explicit Forwarding(std::unique_ptr<Transport> inner) : inner_(std::move(inner)) {}
   void advertise(Topic topic) override { inner_->advertise(topic); }
   void subscribe(Topic topic, Handler handler) override { inner_->subscribe(topic, std::move(handler)); }
-  void unsubscribe(Topic topic) override { inner_->unsubscribe(topic); }
-  void publish(const Message& message) override {
-    if (topic_of(message) == Topic::step_ack) ++count_;
-    inner_->publish(message);
-  }
-  bool flush(std::chrono::milliseconds timeout) override { return inner_->flush(timeout); }
-  void close() override { inner_->close(); }
-
- private:
-  std::unique_ptr<Transport> inner_;
-  int& count_;
-};
-
-// Counts the Clocks delivered to a participant; with `hide_states` they say that no state comes at every step.
-class ClockDeliveries final : public Transport {
- public:
-  ClockDeliveries(std::unique_ptr<Transport> inner, int& count, bool hide_states)
-      : inner_(std::move(inner)), count_(count), hide_states_(hide_states) {}
-  void advertise(Topic topic) override { inner_->advertise(topic); }
-  void subscribe(Topic topic, Handler handler) override {
-    if (topic != Topic::clock) return inner_->subscribe(topic, std::move(handler));
-    inner_->subscribe(topic, [this, handler = std::move(handler)](Message&& m) {
-      ++count_;
-      if (hide_states_) std::get<Clock>(m).state_at_every_step = false;
-      handler(std::move(m));
-    });
-  }
   void unsubscribe(Topic topic) override { inner_->unsubscribe(topic); }
   void publish(const Message& message) override { inner_->publish(message); }
   bool flush(std::chrono::milliseconds timeout) override { return inner_->flush(timeout); }
@@ -103,6 +76,36 @@ class ClockDeliveries final : public Transport {
 
  private:
   std::unique_ptr<Transport> inner_;
+};
+
+// Counts the StepAcks a participant publishes.
+class AckPublications final : public Forwarding {
+ public:
+  AckPublications(std::unique_ptr<Transport> inner, int& count) : Forwarding(std::move(inner)), count_(count) {}
+  void publish(const Message& message) override {
+    if (topic_of(message) == Topic::step_ack) ++count_;
+    Forwarding::publish(message);
+  }
+
+ private:
+  int& count_;
+};
+
+// Counts the Clocks delivered to a participant; with `hide_states` they say that no state comes at every step.
+class ClockDeliveries final : public Forwarding {
+ public:
+  ClockDeliveries(std::unique_ptr<Transport> inner, int& count, bool hide_states)
+      : Forwarding(std::move(inner)), count_(count), hide_states_(hide_states) {}
+  void subscribe(Topic topic, Handler handler) override {
+    if (topic != Topic::clock) return Forwarding::subscribe(topic, std::move(handler));
+    Forwarding::subscribe(topic, [this, handler = std::move(handler)](Message&& m) {
+      ++count_;
+      if (hide_states_) std::get<Clock>(m).state_at_every_step = false;
+      handler(std::move(m));
+    });
+  }
+
+ private:
   int& count_;
   bool hide_states_;
 };
@@ -114,13 +117,12 @@ struct AckCounts {
 };
 
 // Counts into `counts` (which outlives the participant that owns this transport).
-class CountingAcks final : public Transport {
+class CountingAcks final : public Forwarding {
  public:
-  CountingAcks(std::unique_ptr<Transport> inner, AckCounts& counts) : inner_(std::move(inner)), counts_(counts) {}
-  void advertise(Topic topic) override { inner_->advertise(topic); }
+  CountingAcks(std::unique_ptr<Transport> inner, AckCounts& counts) : Forwarding(std::move(inner)), counts_(counts) {}
   void subscribe(Topic topic, Handler handler) override {
-    if (topic != Topic::step_ack && topic != Topic::clock) return inner_->subscribe(topic, std::move(handler));
-    inner_->subscribe(topic, [this, topic, handler = std::move(handler)](Message&& m) {
+    if (topic != Topic::step_ack && topic != Topic::clock) return Forwarding::subscribe(topic, std::move(handler));
+    Forwarding::subscribe(topic, [this, topic, handler = std::move(handler)](Message&& m) {
       if (topic == Topic::clock) counts_.clocks += 1;
       if (topic == Topic::step_ack) counts_.acks += 1;
       if (topic == Topic::step_ack && std::get<StepAck>(m).step > 0) counts_.acks_after_step_0 += 1;
@@ -129,14 +131,10 @@ class CountingAcks final : public Transport {
   }
   void unsubscribe(Topic topic) override {
     if (topic == Topic::step_ack) counts_.unsubscribed = true;
-    inner_->unsubscribe(topic);
+    Forwarding::unsubscribe(topic);
   }
-  void publish(const Message& message) override { inner_->publish(message); }
-  bool flush(std::chrono::milliseconds timeout) override { return inner_->flush(timeout); }
-  void close() override { inner_->close(); }
 
  private:
-  std::unique_ptr<Transport> inner_;
   AckCounts& counts_;
 };
 
@@ -755,24 +753,18 @@ namespace {
 
 // Delivers every Clock `delay` late (on the publisher's thread: the synchronous bus delivers to the other
 // subscribers first), as a slow process does.
-class SlowClock final : public Transport {
+class SlowClock final : public Forwarding {
  public:
-  SlowClock(std::unique_ptr<Transport> inner, std::chrono::milliseconds delay) : inner_(std::move(inner)), delay_(delay) {}
-  void advertise(Topic topic) override { inner_->advertise(topic); }
+  SlowClock(std::unique_ptr<Transport> inner, std::chrono::milliseconds delay) : Forwarding(std::move(inner)), delay_(delay) {}
   void subscribe(Topic topic, Handler handler) override {
-    if (topic != Topic::clock) return inner_->subscribe(topic, std::move(handler));
-    inner_->subscribe(topic, [this, handler = std::move(handler)](Message&& m) {
+    if (topic != Topic::clock) return Forwarding::subscribe(topic, std::move(handler));
+    Forwarding::subscribe(topic, [this, handler = std::move(handler)](Message&& m) {
       std::this_thread::sleep_for(delay_);
       handler(std::move(m));
     });
   }
-  void unsubscribe(Topic topic) override { inner_->unsubscribe(topic); }
-  void publish(const Message& message) override { inner_->publish(message); }
-  bool flush(std::chrono::milliseconds timeout) override { return inner_->flush(timeout); }
-  void close() override { inner_->close(); }
 
  private:
-  std::unique_ptr<Transport> inner_;
   std::chrono::milliseconds delay_;
 };
 
