@@ -4,7 +4,9 @@
 //   x_i(t + dt) = T_i + (x_i(t) - T_i) exp(-dt / tau)      (tau = 0.1 s, x = 0 at rest)
 // so that zero-order-hold, timing and delay errors show up as exact numeric differences.
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "cosim/plant.hpp"
 
@@ -19,6 +21,7 @@ class LagPlant final : public Plant {
     ++set_calls;
   }
   PlantStep advance_to(SimTime t, double /*t_seconds*/) override {
+    if (stall_at_advance == advances) std::this_thread::sleep_for(stall);
     if (fail_at_advance == advances++) return {SolverStatus::solver_failure, "test failure"};
     const double dt = to_seconds(t - now_);
     now_ = t;
@@ -41,6 +44,8 @@ class LagPlant final : public Plant {
   int advances = 0;
   int set_calls = 0;
   int fail_at_advance = -1;
+  int stall_at_advance = -1;  // this advance first sleeps `stall` (a hung physics)
+  std::chrono::milliseconds stall{0};
 
  private:
   SimTime now_ = 0;                // [ns]

@@ -53,6 +53,7 @@ struct Scenario {
     return std::vector<double>{1.0 + 0.5 * (1.0 - p.position[0]), 0.5, 2.0 - p.position[1]};
   };
   int plant_fails_at = -1;
+  int plant_stalls_at = -1;  // this advance of the plant takes 1 s
   // rule 5: the sensor and the controller declare their output cadence (one sample per 10 ms step, the
   // controller's `controller_latency` after its instant; it then publishes from that step on)
   bool declare = false;
@@ -162,6 +163,8 @@ Outcomes run_scenario(const Scenario& s) {
   mo.on_state = [&](const RobotState& st) { out.states.push_back(st); };
   testing::LagPlant plant;
   plant.fail_at_advance = s.plant_fails_at;
+  plant.stall_at_advance = s.plant_stalls_at;
+  plant.stall = 1000ms;
 
   const RateGrid every_step(100);
   std::unique_ptr<Transport> stray = bus.connect("stray");  // a softloop-cmd not among the participants
@@ -454,6 +457,17 @@ TEST(LockstepRun, TheClockAtAStateIsThePhysicsClock) {
     }
     EXPECT_TRUE(o.clocks[20].end_of_run);
   }
+}
+
+// Rule 6: a participant stepping on the states names the step and the state it waited for when the physics hangs.
+TEST(LockstepRun, AParticipantSteppingOnTheStatesTimesOutNamingTheStateItWaitsFor) {
+  Scenario s;
+  s.plant_stalls_at = 3;  // integrating step 3: the state of t = 0.04 s does not come
+  s.participant_timeout = 300ms;
+  const Outcomes o = run_scenario(s);
+  EXPECT_EQ(o.sensor.outcome, RunOutcome::failed);
+  EXPECT_EQ(o.sensor.message, "step 4 (t = 0.040000 s): no RobotState from the physics within 0.300 s") << o.sensor.message;
+  EXPECT_EQ(o.master.outcome, RunOutcome::failed);
 }
 
 TEST(LockstepRun, StateRateThatDoesNotDivideTheMacroStep) {
