@@ -48,7 +48,8 @@
 //                      k once that StepAck(k) is in.
 //     It reads Clock(0) only (the roster), and its Clock(k) is clock_at(Clock(0), k, the state's seq + 1), the
 //     same Clock the physics publishes as far as the participant reads it. It cannot miss a step: it takes the
-//     states in order from its queue, and an upstream's StepAck(k+1) waits for its own step k. The physics'
+//     states in order from its queue, and no upstream can ack step k+1 before the physics has step k of this
+//     participant (its command, or its StepAck or that of one downstream that waited for it). The physics'
 //     Status finished ends its run. One delivery less per step (the demo's sensing, planner and controller).
 //     So the physics need not know when such a participant q ended step k, if it publishes no TendonCommand and
 //     every reader of its outputs is downstream of it (waits for its StepAck, so nobody reads q's counts from
