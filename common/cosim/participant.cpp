@@ -588,6 +588,9 @@ std::optional<RunResult> LockstepParticipant::take_steps_from_data(const Clock& 
     return fail(std::string("transport failure: ") + e.what(), steps_);
   }
   first_clock_ = clock;
+  spdlog::info("{}: takes its steps from {} (lockstep rule 6): reads Clock(0) only", options_.name,
+               step_source_.kind == StepSource::Kind::states ? std::string("the RobotStates")
+                                                              : "the StepAcks of " + step_source_.upstream);
   return std::nullopt;
 }
 
@@ -674,6 +677,9 @@ RunResult LockstepParticipant::run(const StepFunction& on_step, const std::funct
       if (auto r = take_steps_from_data(clock)) return *r;
       if (clock.lockstep) {  // rule 7
         ack_in_setpoints_ = ack_in_setpoints(clock, options_.name);
+        if (ack_in_setpoints_) {
+          spdlog::info("{}: its last Setpoint of a step stands for its StepAck (lockstep rule 7)", options_.name);
+        }
         std::lock_guard lock(inbox_.mutex);
         for (const RosterEntry& q : clock.roster) {
           if (q.name != options_.name && (inputs_ & mask_of(DataTopic::setpoint)) != 0 && ack_in_setpoints(clock, q.name)) {
