@@ -100,7 +100,16 @@ void check_lockstep(cosim::Inbox& inbox) {
   (void)cosim::describe_roster(clock.roster);
   for (const auto& e : clock.roster) {
     if (cosim::find_in_roster(clock, e.name) == nullptr) std::abort();
+    // rules 6 and 7 on whatever a Clock from outside says
+    const cosim::StepSource source = cosim::step_source(clock, e.name);
+    if (source.kind == cosim::StepSource::Kind::upstream_acks && !cosim::find_in_roster(clock, source.upstream)) std::abort();
+    (void)cosim::ack_in_setpoints(clock, e.name);
   }
+  for (std::size_t i = 0; i < clock.roster.size(); ++i) (void)cosim::acks_needed(clock, i);
+  (void)cosim::master_needs_no_more_acks(clock);
+  (void)cosim::step_counts(clock, inbox.acks);
+  const cosim::Clock made = cosim::clock_at(clock, clock.step, clock.state_count);
+  if (made.roster.size() != clock.roster.size()) std::abort();
 }
 
 }  // namespace
