@@ -577,6 +577,19 @@ void LockstepParticipant::take_acks_from_setpoints(std::uint64_t k, SimTime t) {
   }
 }
 
+// Rule 7, on the first Clock: whether this participant's last Setpoint of a step stands for its StepAck, and whose
+// Setpoints stand for the StepAck of the upstream it reads them from.
+void LockstepParticipant::use_acks_in_setpoints(const Clock& clock) {
+  if (!clock.lockstep) return;
+  ack_in_setpoints_ = ack_in_setpoints(clock, options_.name);
+  if (ack_in_setpoints_) spdlog::info("{}: its last Setpoint of a step stands for its StepAck (lockstep rule 7)", options_.name);
+  if ((inputs_ & mask_of(DataTopic::setpoint)) == 0) return;
+  std::lock_guard lock(inbox_.mutex);
+  for (const RosterEntry& q : clock.roster) {
+    if (q.name != options_.name && ack_in_setpoints(clock, q.name)) setpoint_acker_ = q.name;
+  }
+}
+
 // Rule 6: a participant whose data tell it all that its Clocks would deletes its Clock reader (one delivery less
 // per step) and takes its steps from the data.
 std::optional<RunResult> LockstepParticipant::take_steps_from_data(const Clock& clock) {
@@ -675,18 +688,7 @@ RunResult LockstepParticipant::run(const StepFunction& on_step, const std::funct
       acks_needed_checked_ = true;
       if (auto r = drop_unneeded_acks(clock)) return *r;
       if (auto r = take_steps_from_data(clock)) return *r;
-      if (clock.lockstep) {  // rule 7
-        ack_in_setpoints_ = ack_in_setpoints(clock, options_.name);
-        if (ack_in_setpoints_) {
-          spdlog::info("{}: its last Setpoint of a step stands for its StepAck (lockstep rule 7)", options_.name);
-        }
-        std::lock_guard lock(inbox_.mutex);
-        for (const RosterEntry& q : clock.roster) {
-          if (q.name != options_.name && (inputs_ & mask_of(DataTopic::setpoint)) != 0 && ack_in_setpoints(clock, q.name)) {
-            setpoint_acker_ = q.name;
-          }
-        }
-      }
+      use_acks_in_setpoints(clock);
     }
     watch_peers();
     if (!clock.lockstep && steady_clock::now() - last_beat_ > std::chrono::seconds(1)) {

@@ -192,6 +192,7 @@ class LockstepParticipant {
   std::optional<RunResult> drop_unneeded_acks(const Clock& clock);  // on the first Clock
   std::optional<RunResult> take_steps_from_data(const Clock& clock);  // on the first Clock (rule 6)
   std::optional<RunResult> await_step_in_data(const std::function<bool()>& stop_requested, Clock& clock);  // rule 6
+  void use_acks_in_setpoints(const Clock& clock);             // on the first Clock (rule 7)
   void take_acks_from_setpoints(std::uint64_t k, SimTime t);  // rule 7; requires inbox_.mutex
 
   std::unique_ptr<Transport> transport_;
