@@ -267,10 +267,15 @@ bool state_grid_holds_steps(const RateGrid& state_grid, SimTime h) {
   return static_cast<int128>(h) * state_grid.numerator() % period_scaled == 0;
 }
 
+SimTime step_time(std::uint64_t k, SimTime h) {
+  __extension__ typedef __int128 int128;
+  return static_cast<SimTime>(std::clamp<int128>(static_cast<int128>(k) * h, INT64_MIN, INT64_MAX));
+}
+
 Clock clock_at(const Clock& first, std::uint64_t k, std::uint64_t state_count) {
   Clock c = first;
   c.step = k;
-  c.sim_time_ns = static_cast<SimTime>(k) * first.step_ns;
+  c.sim_time_ns = step_time(k, first.step_ns);
   c.end_of_run = false;
   c.state_count = state_count;
   for (RosterEntry& q : c.roster) {

@@ -149,6 +149,9 @@ StepSource step_source(const Clock& first, const std::string& name);
 // True if the roster participant `name` lets its last Setpoint of a step stand for its StepAck (rule 7).
 bool ack_in_setpoints(const Clock& first, const std::string& name);
 
+// t_k = k h [ns], saturated at INT64_MAX (a Clock from outside may carry any h; no state is stamped there).
+SimTime step_time(std::uint64_t k, SimTime h);
+
 // The Clock of step k >= 1 as a participant of rule 6 reads it, from the first Clock and the number of states
 // published up to t_k = k h (the state stamped t_k included; 0 for a participant that reads no state): the declared
 // participants' roster counts are those of step k-1; the others' stay those of the first Clock (such a participant

@@ -328,7 +328,7 @@ std::optional<RunResult> LockstepParticipant::await_clock(const std::function<bo
 std::optional<RunResult> LockstepParticipant::await_step_in_data(const std::function<bool()>& stop_requested,
                                                                  Clock& clock) {
   const std::uint64_t k = next_step_;
-  const SimTime t = static_cast<SimTime>(k) * first_clock_->step_ns;
+  const SimTime t = step_time(k, first_clock_->step_ns);
   const bool from_states = step_source_.kind == StepSource::Kind::states;
   std::optional<std::string> failure;
   std::optional<std::uint64_t> state_count;  // of the state stamped t (0: an upstream's StepAck(k) is in)

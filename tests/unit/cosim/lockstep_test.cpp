@@ -350,6 +350,10 @@ TEST(Lockstep, TheClockAtAStateCountsTheDeclaredOutputOfTheStepBefore) {
   EXPECT_EQ(c.roster[2].counts[kCmd], 5u);   // steps 2..6
   EXPECT_EQ(c.roster[0].counts, TopicCounts{});  // undeclared: the first Clock's
   EXPECT_EQ(cosim::clock_at(first, 1, 2).roster[1].counts[kPose], 1u);
+  // a Clock from outside with any step length: the time saturates (found by the dds_sample fuzzer)
+  EXPECT_EQ(step_time(412316860416u, 27021599600410632), INT64_MAX);
+  EXPECT_EQ(step_time(UINT64_MAX, -1), INT64_MIN);
+  EXPECT_EQ(step_time(7, kH), 7 * kH);
 }
 
 // Rule 6: the demo's planner steps on the states and only the downstream controller reads its Setpoints (through
