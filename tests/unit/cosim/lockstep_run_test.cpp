@@ -46,6 +46,7 @@ struct Scenario {
   std::vector<std::string> expected{"sensor", "controller"};
   std::chrono::milliseconds timeout{5000};              // the master's
   std::optional<std::chrono::milliseconds> participant_timeout;  // default: the master's
+  std::optional<std::chrono::milliseconds> sensor_timeout;       // default: participant_timeout
   std::optional<double> real_time_factor;
   int controller_stops_at = -1;            // step at which the controller's stop_requested turns true
   std::function<std::vector<double>(const PoseMeasurement&, SimTime)> law = [](const PoseMeasurement& p, SimTime) {
@@ -175,7 +176,7 @@ Outcomes run_scenario(const Scenario& s) {
     out.clocks.push_back(std::get<Clock>(m));
   });
   std::thread sensor([&] {
-    ParticipantOptions o = sensor_options(p_timeout);
+    ParticipantOptions o = sensor_options(s.sensor_timeout.value_or(p_timeout));
     if (s.declare) o.cadence = output_cadence(CadenceKind::every_instant, every_step, 0);
     LockstepParticipant p(std::make_unique<AckPublications>(
                               std::make_unique<ClockDeliveries>(bus.connect("sensor"), out.sensor_clocks,
@@ -463,7 +464,8 @@ TEST(LockstepRun, TheClockAtAStateIsThePhysicsClock) {
 TEST(LockstepRun, AParticipantSteppingOnTheStatesTimesOutNamingTheStateItWaitsFor) {
   Scenario s;
   s.plant_stalls_at = 3;  // integrating step 3: the state of t = 0.04 s does not come
-  s.participant_timeout = 300ms;
+  s.sensor_timeout = 300ms;  // the controller, waiting for the sensor's StepAck, gives up later
+  s.participant_timeout = 2000ms;
   const Outcomes o = run_scenario(s);
   EXPECT_EQ(o.sensor.outcome, RunOutcome::failed);
   EXPECT_EQ(o.sensor.message, "step 4 (t = 0.040000 s): no RobotState from the physics within 0.300 s") << o.sensor.message;
