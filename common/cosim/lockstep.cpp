@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 
 namespace softloop::cosim {
 
@@ -82,27 +83,31 @@ bool needs_ack(const RosterEntry& q, std::int16_t stage, TopicMask inputs, Topic
 }
 
 namespace {
-StepSource step_source_of(const Clock& first, const RosterEntry& p) {
-  if (!first.lockstep || first.step_ns <= 0) return {};
+// step_source without copying a name (the physics asks at every wake): the kind, and the upstream for upstream_acks.
+std::pair<StepSource::Kind, const RosterEntry*> step_source_of(const Clock& first, const RosterEntry& p) {
+  const std::pair<StepSource::Kind, const RosterEntry*> clocks{StepSource::Kind::clocks, nullptr};
+  if (!first.lockstep || first.step_ns <= 0) return clocks;
   const TopicMask shared = shared_outputs(first.roster);
   const bool counted = std::ranges::all_of(first.roster, [&](const RosterEntry& q) {
     return &q == &p || (q.outputs & p.inputs) == 0 || q.cadence.declared() ||
            is_upstream(q, p.stage, p.inputs, p.outputs, shared);
   });
-  if (!counted) return {};
+  if (!counted) return clocks;
   if (first.state_at_every_step && (p.inputs & mask_of(DataTopic::robot_state)) != 0) {
-    return {StepSource::Kind::states, ""};
+    return {StepSource::Kind::states, nullptr};
   }
   for (const RosterEntry& q : first.roster) {
-    if (&q != &p && needs_ack(q, p.stage, p.inputs, p.outputs, shared)) return {StepSource::Kind::upstream_acks, q.name};
+    if (&q != &p && needs_ack(q, p.stage, p.inputs, p.outputs, shared)) return {StepSource::Kind::upstream_acks, &q};
   }
-  return {};
+  return clocks;
 }
 }  // namespace
 
 StepSource step_source(const Clock& first, const std::string& name) {
   const RosterEntry* p = find_in_roster(first, name);
-  return p ? step_source_of(first, *p) : StepSource{};
+  if (!p) return {};
+  const auto [kind, upstream] = step_source_of(first, *p);
+  return {kind, upstream ? upstream->name : ""};
 }
 
 namespace {
@@ -131,7 +136,7 @@ bool read_downstream(const std::vector<RosterEntry>& roster, const RosterEntry& 
 // downstream readers read (through its StepAcks), one at least. The physics needs nothing of it.
 bool unheard(const Clock& clock, const RosterEntry& q, TopicMask shared) {
   if (q.cadence.declared() || (q.outputs & mask_of(DataTopic::tendon_command)) != 0) return false;
-  if (step_source_of(clock, q).kind == StepSource::Kind::clocks) return false;
+  if (step_source_of(clock, q).first == StepSource::Kind::clocks) return false;
   const bool all_downstream = std::ranges::all_of(clock.roster, [&](const RosterEntry& r) {
     return &r == &q || (q.outputs & r.inputs) == 0 || is_upstream(q, r.stage, r.inputs, r.outputs, shared);
   });

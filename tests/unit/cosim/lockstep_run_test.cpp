@@ -140,6 +140,9 @@ class CountingAcks final : public Forwarding {
   AckCounts& counts_;
 };
 
+// The in-memory bus's delivery: in publication order, and shuffled with two seeds.
+const std::optional<std::uint64_t> kArrivalOrders[] = {std::nullopt, 1, 2};
+
 ParticipantOptions sensor_options(std::chrono::milliseconds timeout) {
   ParticipantOptions o;
   o.name = "sensor";
@@ -304,8 +307,7 @@ TEST(LockstepRun, DeclaredCadencesGiveTheSameRunWithoutStepAcks) {
   EXPECT_EQ(acked.sensor_acks, 20);
   EXPECT_EQ(acked.controller_acks, 20);
   s.declare = true;
-  for (const std::optional<std::uint64_t> shuffle : {std::optional<std::uint64_t>{}, std::optional<std::uint64_t>{1},
-                                                     std::optional<std::uint64_t>{2}}) {
+  for (const std::optional<std::uint64_t> shuffle : kArrivalOrders) {
     s.shuffle = shuffle;
     const Outcomes o = run_scenario(s);
     ASSERT_EQ(o.master.outcome, RunOutcome::finished) << o.master.message;
@@ -403,8 +405,7 @@ TEST(LockstepRun, AParticipantTakesItsStepsFromTheStates) {
   s.sensor_sees_state_at_every_step = true;
   for (const bool declare : {false, true}) {
     s.declare = declare;
-    for (const std::optional<std::uint64_t> shuffle : {std::optional<std::uint64_t>{}, std::optional<std::uint64_t>{1},
-                                                       std::optional<std::uint64_t>{2}}) {
+    for (const std::optional<std::uint64_t> shuffle : kArrivalOrders) {
       s.shuffle = shuffle;
       const Outcomes o = run_scenario(s);
       ASSERT_EQ(o.master.outcome, RunOutcome::finished) << o.master.message;
