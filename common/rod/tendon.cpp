@@ -33,4 +33,35 @@ void tendon_forces(const RodModel& model, const Eigen::VectorXd& q, const Eigen:
   }
 }
 
+void tendon_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& tension,
+                     Eigen::MatrixXd& dtau_dq) {
+  dtau_dq.setZero();
+  if (model.tendon_model == TendonModel::linearized) return;  // t = e1: tau is constant
+  for (const Piece& piece : model.pieces) {
+    if (piece.tendons.empty()) continue;
+    const Vector6 xi = piece_strain(piece, q);
+    const Eigen::Vector3d k = xi.segment<3>(lie::kAngular), nu = xi.segment<3>(lie::kLinear);
+    lie::Matrix6d d_wrench = lie::Matrix6d::Zero();  // d[L T (t x d); -L T t] / d xi
+    for (int i : piece.tendons) {
+      const Tendon& tendon = model.tendon(i);
+      // a = nu + k x d, t = a / |a|:  dt/dxi = (I - t t^T) / |a| [-d~, I]
+      const Eigen::Vector3d a = nu + k.cross(tendon.d);
+      const double norm = a.norm();
+      if (norm == 0.0) continue;
+      const Eigen::Vector3d t = a / norm;
+      Eigen::Matrix<double, 3, 6> dt;
+      const Eigen::Matrix3d P = (Eigen::Matrix3d::Identity() - t * t.transpose()) / norm;
+      dt.leftCols<3>() = -P * lie::skew<double>(tendon.d);
+      dt.rightCols<3>() = P;
+      const double LT = tension(i) * piece.length;
+      d_wrench.middleRows<3>(lie::kAngular) -= LT * lie::skew<double>(tendon.d) * dt;  // d(t x d) = -d~ dt
+      d_wrench.middleRows<3>(lie::kLinear) -= LT * dt;
+    }
+    for (int r = 0; r < piece.n_q; ++r)
+      for (int c = 0; c < piece.n_q; ++c)
+        dtau_dq(piece.q_offset + r, piece.q_offset + c) +=
+            d_wrench(piece.strain_index[static_cast<std::size_t>(r)], piece.strain_index[static_cast<std::size_t>(c)]);
+  }
+}
+
 }  // namespace softloop::rod

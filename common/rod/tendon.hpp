@@ -18,6 +18,10 @@ namespace softloop::rod {
 void tendon_forces(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& tension,
                    Eigen::VectorXd& tau);
 
+// dtau/dq (n_q x n_q, block-diagonal by piece: tau_j depends on xi_j only) at q; overwritten. No allocation.
+void tendon_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& tension,
+                     Eigen::MatrixXd& dtau_dq);
+
 // Unit cable tangent in the body frame on a piece with strain xi, for the given model's tendon form.
 Eigen::Vector3d cable_tangent(TendonModel form, const Vector6& xi, const Eigen::Vector3d& d);
 

@@ -3,6 +3,7 @@
 #include "app/number.hpp"
 #include "rod/data.hpp"
 #include "rod/dynamics.hpp"
+#include "rod/force_jacobian.hpp"
 #include "rod/kinematics.hpp"
 #include "rod/tendon.hpp"
 #include "sim/block_linear_solver.hpp"
@@ -60,9 +61,10 @@ struct Simulator::Impl final : RosenbrockProblem {
   Eigen::VectorXd rw_y, rw_atol;
   Eigen::MatrixXd W21, W22, S_work;
   Eigen::PartialPivLU<Eigen::MatrixXd> S_lu;
-  Eigen::VectorXd fd_q, fd_r0, fd_r1, fd_y;  // rodas: dF/dq by differences; fd_r0 = F at fd_y = [q; q_dot]
-  bool fd_r0_valid = false;                  // fd_r0 not yet taken by rhs()
-  long fd_evals = 0;                         // rodas: residuals evaluated for dF/dq, fd_r0 not included
+  rod::ForceJacobianData force_jacobian;  // rodas: dF/dq analytic (rod/force_jacobian.hpp)
+  Eigen::MatrixXd dtau_dq;
+  Eigen::VectorXd jac_r0, jac_y;  // rodas: F at jac_y = [q; q_dot], evaluated with the Jacobian there
+  bool jac_r0_valid = false;      // jac_r0 not yet taken by rhs()
   double w_c = 0.0;
   std::string last_cvode_error;
   bool fresh_step_size = true;  // the next reinit() lets the integrator choose its first step anew
@@ -74,7 +76,7 @@ struct Simulator::Impl final : RosenbrockProblem {
         tension(Eigen::VectorXd::Zero(model.n_tendons())), force(n), q_ddot(n), f_work(n),
         qw(Eigen::VectorXd::Zero(n)), qdw(Eigen::VectorXd::Zero(n)), zw(n), drag_work(n), dF_dv(n, n), jac_work(n, n),
         H_llt(n), rw(2 * n, o.method == Method::rodas ? rodaspr2() : ros34pw2()), rw_y(2 * n), rw_atol(2 * n), W21(n, n), W22(n, n),
-        S_work(n, n), S_lu(n), fd_q(n), fd_r0(n), fd_r1(n), fd_y(2 * n) {}
+        S_work(n, n), S_lu(n), force_jacobian(model), dtau_dq(n, n), jac_r0(n), jac_y(2 * n) {}
 
   bool rosenbrock() const { return options.method == Method::rosenbrock_w || options.method == Method::rodas; }
 
@@ -186,27 +188,19 @@ struct Simulator::Impl final : RosenbrockProblem {
     return dF_dv.allFinite();
   }
 
-  // The Jacobian at (q, q_dot) = (y_in, z_in): dF_dv = dF_drag/dq_dot analytic and W21 = -dF/dq, column j by
-  // the forward difference from q + delta_j e_j, delta_j = sqrt(eps) max(|q_j|, 1): the tendon, gravity, tip
-  // and drag terms beside K (RODASPR2 needs the Jacobian). n + 1 residuals; the unperturbed one is kept for the
-  // step's first stage (rhs()), so n are counted here.
+  // The Jacobian at (q, q_dot) = (y_in, z_in), analytic (RODASPR2 needs it): dF_dv = dF_drag/dq_dot and
+  //   W21 = -dF/dq = -K + dtau/dq + d(F_gravity + F_tip + F_drag)/dq   (rod/tendon.hpp, rod/force_jacobian.hpp).
+  // The residual there is kept for the step's first stage (rhs()).
   bool residual_jacobian(const double* y_in, const double* z_in) {
-    fd_q = Eigen::Map<const Eigen::VectorXd>(y_in, n);
-    fd_evals += n;
-    fd_r0_valid = false;
-    if (residual(fd_q.data(), z_in, fd_r0.data(), &dF_dv) != 0 || !dF_dv.allFinite()) return false;
-    for (int j = 0; j < n; ++j) {
-      const double q_j = fd_q(j);
-      fd_q(j) += 1.4901161193847656e-8 * std::max(1.0, std::abs(q_j));
-      const double delta = fd_q(j) - q_j;  // the step as represented
-      const bool ok = residual(fd_q.data(), z_in, fd_r1.data()) == 0;
-      fd_q(j) = q_j;
-      if (!ok) return false;
-      W21.col(j) = (fd_r0 - fd_r1) / delta;
-    }
-    fd_y.head(n) = fd_q;
-    fd_y.tail(n) = Eigen::Map<const Eigen::VectorXd>(z_in, n);
-    fd_r0_valid = true;
+    jac_r0_valid = false;
+    if (residual(y_in, z_in, jac_r0.data(), &dF_dv) != 0 || !dF_dv.allFinite()) return false;
+    // residual() left qw = q, zw = q_dot
+    rod::force_jacobian(model, qw, zw, data, force_jacobian, W21);
+    rod::tendon_jacobian(model, qw, tension, dtau_dq);
+    W21 += dtau_dq - model.K;
+    jac_y.head(n) = qw;
+    jac_y.tail(n) = zw;
+    jac_r0_valid = true;
     return W21.allFinite();
   }
 
@@ -244,9 +238,9 @@ struct Simulator::Impl final : RosenbrockProblem {
   bool rhs(const Eigen::VectorXd& y_in, Eigen::VectorXd& f) override {
     if (options.dynamics == Dynamics::second_order) return rhs(y_in.data(), f.data()) == 0;
     f.head(n) = y_in.tail(n);
-    if (fd_r0_valid && y_in == fd_y) {
-      f.tail(n) = -fd_r0;  // evaluated by residual_jacobian at this state
-      fd_r0_valid = false;
+    if (jac_r0_valid && y_in == jac_y) {
+      f.tail(n) = -jac_r0;  // evaluated by residual_jacobian at this state
+      jac_r0_valid = false;
       return true;
     }
     if (residual(y_in.data(), y_in.data() + n, f.data() + n) != 0) return false;
@@ -437,7 +431,6 @@ struct Simulator::Impl final : RosenbrockProblem {
       const RosenbrockStats& w = rw.stats();
       nst = w.steps;
       nfi = w.rhs_evals;
-      nfeLS = fd_evals;
       nje = w.w_evals;
       nsetups = w.factorizations;
     } else if (options.method == Method::ida) {

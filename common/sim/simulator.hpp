@@ -11,9 +11,10 @@
 //                 analytic Newton matrix kept over each advance() (anew after a rejected step); the first-order
 //                 model as the index-1 DAE q' = z, 0 = -F(q, z) (F the residual of eq. 3, as for ida)
 //   rodas         RODASPR2 (sim/rosenbrock.hpp), first order only, on the same index-1 DAE: order 4, 6 evaluations
-//                 per step and no Newton iteration, with the Jacobian at every step (dF/dq_dot analytic, dF/dq by
-//                 n + 1 residuals of forward differences): under 100 Hz babbling on one section, 300x looser than
-//                 the defaults, one step per 10 ms interval with the tip within 2 um (README, Physics, Speed)
+//                 per step and no Newton iteration, with the analytic Jacobian at every step (dF/dq_dot, and
+//                 dF/dq from rod/force_jacobian.hpp and rod::tendon_jacobian): under 100 Hz babbling on one
+//                 section, 300x looser than the defaults, one step per 10 ms interval with the tip within 2 um
+//                 (README, Physics, Speed)
 // BDF, ESDIRK and IDA use Newton with a direct linear solver: the n x n Schur complement of the Newton matrix for
 // the second-order model (sim/block_linear_solver.hpp), dense LU otherwise; the Rosenbrock methods the same Schur
 // complement.
@@ -97,7 +98,7 @@ struct StepResult {
 struct SolverStats {
   long steps = 0;      // internal steps (CVODE, ARKStep, IDA, the Rosenbrock methods)
   long rhs_evals = 0;  // right-hand side evaluations (ida and the first-order Rosenbrock methods: residual
-                       // evaluations), difference-quotient Jacobians' included
+                       // evaluations), difference-quotient Jacobians' included (CVODE, ARKODE, IDA)
   long jac_evals = 0;  // Jacobian evaluations
   long lin_setups = 0; // factorizations of the Newton matrix
 };

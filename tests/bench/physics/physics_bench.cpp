@@ -20,6 +20,7 @@
 #include "rod/config.hpp"
 #include "rod/data.hpp"
 #include "rod/dynamics.hpp"
+#include "rod/force_jacobian.hpp"
 #include "rod/tendon.hpp"
 #include "sim/simulator.hpp"
 
@@ -230,6 +231,30 @@ void BM_RhsTerms_1section(benchmark::State& s) { rhs_terms(s, "octopus-1section.
 void BM_RhsTerms_4section(benchmark::State& s) { rhs_terms(s, "octopus-4section-tapered.pbtxt"); }
 BENCHMARK(BM_RhsTerms_1section);
 BENCHMARK(BM_RhsTerms_4section);
+
+// The analytic dF/dq that RODASPR2 evaluates at every step: d(F_gravity + F_tip + F_drag)/dq and dtau/dq, at
+// the state of rhs_terms, on the kinematics the residual at that state leaves (compare res_us: the forward
+// differences it replaces took n residuals).
+void force_jacobian_cost(benchmark::State& state, const std::string& name) {
+  const auto m = model(name);
+  rod::RodData data(*m);
+  rod::ForceJacobianData work(*m);
+  const int n = m->n_q();
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 0.3), q_dot = Eigen::VectorXd::Constant(n, 0.7);
+  Eigen::VectorXd T = Eigen::VectorXd::Constant(m->n_tendons(), 1.0);
+  Eigen::MatrixXd dQ(n, n), dtau(n, n);
+  rod::static_forces(*m, q, data);
+  for (auto _ : state) {
+    rod::force_jacobian(*m, q, q_dot, data, work, dQ);
+    rod::tendon_jacobian(*m, q, T, dtau);
+    benchmark::DoNotOptimize(dQ.data());
+    benchmark::DoNotOptimize(dtau.data());
+  }
+}
+void BM_ForceJacobian_1section(benchmark::State& s) { force_jacobian_cost(s, "octopus-1section.pbtxt"); }
+void BM_ForceJacobian_4section(benchmark::State& s) { force_jacobian_cost(s, "octopus-4section-tapered.pbtxt"); }
+BENCHMARK(BM_ForceJacobian_1section);
+BENCHMARK(BM_ForceJacobian_4section);
 
 }  // namespace
 

@@ -1,0 +1,101 @@
+// The analytic dQ/dq of gravity, the tip wrench and drag (rod/force_jacobian.hpp) and dtau/dq
+// (rod/tendon.hpp) against central differences of the forces themselves, at large random strains and rates,
+// on the shipped arms and on test arms that exercise what those do not: a tip moment, several pieces per
+// section, no water, the linearized tendons.
+#include "rod/force_jacobian.hpp"
+
+#include "rod/config.hpp"
+#include "rod/dynamics.hpp"
+#include "rod/kinematics.hpp"
+#include "rod/tendon.hpp"
+#include "test_models.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace softloop::rod {
+namespace {
+
+Eigen::VectorXd random_vector(int n, std::mt19937& rng, double scale) {
+  std::normal_distribution<double> d(0.0, scale);
+  Eigen::VectorXd v(n);
+  for (int i = 0; i < n; ++i) v(i) = d(rng);
+  return v;
+}
+
+// Q(q) = F_gravity + F_tip + F_drag(q, q_dot) at fixed q_dot, what the first-order residual holds
+Eigen::VectorXd forces(const RodModel& m, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot, RodData& data) {
+  static_forces(m, q, data);
+  Eigen::VectorXd drag(m.n_q());
+  drag_force(m, data, q_dot, drag, nullptr);
+  return data.F_gravity + data.F_tip + drag;
+}
+
+void expect_force_jacobian(const RodModel& m, std::uint32_t seed) {
+  RodData data(m);
+  ForceJacobianData work(m);
+  std::mt19937 rng(seed);
+  const int n = m.n_q();
+  Eigen::MatrixXd dQ(n, n);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd q = random_vector(n, rng, 3.0), q_dot = random_vector(n, rng, 5.0);
+    forward_kinematics(m, q, data.zeros, data);  // what the residual's static_forces leaves
+    force_jacobian(m, q, q_dot, data, work, dQ);
+    Eigen::MatrixXd ref(n, n);
+    for (int c = 0; c < n; ++c) {
+      const double h = 1e-6;
+      Eigen::VectorXd qp = q, qm = q;
+      qp(c) += h;
+      qm(c) -= h;
+      ref.col(c) = (forces(m, qp, q_dot, data) - forces(m, qm, q_dot, data)) / (2 * h);
+    }
+    EXPECT_LT((dQ - ref).cwiseAbs().maxCoeff(), 1e-7 * ref.cwiseAbs().maxCoeff()) << m.name << " trial " << trial;
+  }
+}
+
+class ForceJacobian : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ForceJacobian, MatchesCentralDifferencesOnAShippedArm) {
+  expect_force_jacobian(*load_model(test::config_path(GetParam())), 61);
+}
+
+INSTANTIATE_TEST_SUITE_P(ReferenceArms, ForceJacobian,
+                         ::testing::Values("octopus-1section.pbtxt", "octopus-1section-payload.pbtxt",
+                                           "octopus-4section-tapered.pbtxt", "octopus-4section-cylindrical.pbtxt"));
+
+TEST(ForceJacobianTestArms, MatchesCentralDifferencesWithATipWrenchSeveralPiecesAndNoWater) {
+  const std::string gravity = "gravity { x: 0 y: 0 z: -9.81 }\nbase_orientation { w: 0.7071067811865476 x: 0 y: 0.7071067811865476 z: 0 }\n";
+  const std::string tip = "tip_force { x: 0.01 y: -0.02 z: 0.03 }\ntip_moment { x: 0.001 y: 0.002 z: -0.001 }\n";
+  expect_force_jacobian(*parse_model(test::one_section(0.2, 0.01, 3, "", std::string(test::kWater) + gravity + tip + "quadrature_points: 4\n", 300.0), "water"), 62);
+  expect_force_jacobian(*parse_model(test::one_section(0.2, 0.01, 2, "strains: [KAPPA_Y, KAPPA_Z, NU_X]", gravity + tip), "vacuum"), 63);
+}
+
+TEST(TendonJacobian, MatchesCentralDifferencesInBothTendonForms) {
+  for (const char* form : {"EXACT", "LINEARIZED"}) {
+    const auto m = parse_model(test::one_section(0.098, 0.0138, 3, "", std::string(test::kThreeTendons) +
+                                                                        "tendon_model: " + form + "\n"),
+                               form);
+    std::mt19937 rng(64);
+    const int n = m->n_q();
+    const Eigen::VectorXd q = random_vector(n, rng, 2.0);
+    Eigen::VectorXd T(3);
+    T << 1.5, 0.3, 2.0;
+    Eigen::MatrixXd dtau(n, n), ref(n, n);
+    tendon_jacobian(*m, q, T, dtau);
+    Eigen::VectorXd tp(n), tm(n);
+    for (int c = 0; c < n; ++c) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp(c) += 1e-6;
+      qm(c) -= 1e-6;
+      tendon_forces(*m, qp, T, tp);
+      tendon_forces(*m, qm, T, tm);
+      ref.col(c) = (tp - tm) / 2e-6;
+    }
+    EXPECT_LT((dtau - ref).cwiseAbs().maxCoeff(), 1e-7 * (1e-12 + ref.cwiseAbs().maxCoeff())) << form;
+    if (std::string(form) == "EXACT") EXPECT_GT(ref.cwiseAbs().maxCoeff(), 1e-3);
+  }
+}
+
+}  // namespace
+}  // namespace softloop::rod
