@@ -255,24 +255,24 @@ Vector6<S> coAd_apply(const Matrix3<S>& R, const Vector3<S>& u, const V& W) {
 }
 
 // T(Gamma) as a matrix from 3x3 blocks, with K = k~, P = p~ and K^3 = -theta^2 K:
-//   ad^n = [K^n 0; sum_{i<n} K^i P K^(n-1-i)  K^n],
-//   T = [Ta 0; Tpa Ta],  Ta = I + (c1 - theta^2 c3) K + (c2 - theta^2 c4) K^2,
-//   Tpa = c1 P + c2 (KP + PK) + c3 (K^2 P + K P K + P K^2) + c4 (K^3 P + K^2 P K + K P K^2 + P K^3).
+//   ad^n = [K^n 0; Q_n K^n],  Q_1 = P,  Q_n = sum_{i<n} K^i P K^(n-1-i) = K Q_{n-1} + P K^(n-1),
+//   T = [Ta 0; Tpa Ta],  Ta = I + (c1 - theta^2 c3) K + (c2 - theta^2 c4) K^2,  Tpa = sum_n c_n Q_n,
+// so Q_2 = KP + PK, Q_3 = K Q_2 + (PK) K, Q_4 = K Q_3 - theta^2 PK: six 3x3 products.
 template <class S>
 Matrix6<S> T_matrix(const std::array<S, 4>& c, const Vector6<S>& Gamma) {
   const Vector3<S> k = Gamma.template segment<3>(kAngular);
   const S theta2 = detail::theta_squared<S>(Gamma);
   const Matrix3<S> K = skew<S>(k), P = skew<S>(Vector3<S>(Gamma.template segment<3>(kLinear)));
-  const Matrix3<S> K2 = K * K, KP = K * P, PK = P * K;
-  const Matrix3<S> K2P = K * KP, KPK = KP * K, PK2 = PK * K;
-  const Matrix3<S> K3P = -theta2 * KP, PK3 = -theta2 * PK;
+  const Matrix3<S> K2 = K * K, PK = P * K;
+  const Matrix3<S> Q2 = K * P + PK;
+  const Matrix3<S> Q3 = K * Q2 + PK * K;
+  const Matrix3<S> Q4 = K * Q3 - theta2 * PK;
   Matrix6<S> T;
   const Matrix3<S> Ta = Matrix3<S>::Identity() + (c[0] - theta2 * c[2]) * K + (c[1] - theta2 * c[3]) * K2;
   T.template block<3, 3>(kAngular, kAngular) = Ta;
   T.template block<3, 3>(kAngular, kLinear).setZero();
   T.template block<3, 3>(kLinear, kLinear) = Ta;
-  T.template block<3, 3>(kLinear, kAngular) =
-      c[0] * P + c[1] * (KP + PK) + c[2] * (K2P + KPK + PK2) + c[3] * (K3P + K2P * K + KP * K2 + PK3);
+  T.template block<3, 3>(kLinear, kAngular) = c[0] * P + c[1] * Q2 + c[2] * Q3 + c[3] * Q4;
   return T;
 }
 

@@ -15,8 +15,10 @@ using MatrixX6s = Eigen::Matrix<double, Eigen::Dynamic, 6, 0, 6, 6>;            
 using Matrix36 = Eigen::Matrix<double, 3, 6>;
 using Vector6s = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;                 // (n_q of a piece)
 
-// The piece's own strain columns of a 6 x 6 derivative in xi: D[:, B] (6 x n_q of the piece).
+// The piece's own strain columns of a 6 x 6 derivative in xi: D[:, B] (6 x n_q of the piece; D itself when the
+// piece has all six strains).
 Matrix6Xs strain_columns(const Piece& piece, const lie::Matrix6d& D) {
+  if (piece.n_q == 6) return D;  // strain_index = 0..5 (ascending)
   Matrix6Xs out(6, piece.n_q);
   for (int c = 0; c < piece.n_q; ++c) out.col(c) = D.col(piece.strain_index[static_cast<std::size_t>(c)]);
   return out;
@@ -27,6 +29,10 @@ Matrix6Xs strain_columns(const Piece& piece, const lie::Matrix6d& D) {
 void add_own_column_motion(const Piece& piece, const lie::TangentCoefficients& tc, const Vector6& Gamma, double s,
                            const Vector6& mu, Eigen::MatrixXd& dQ) {
   const lie::Matrix6d D = -(s * s) * lie::T_transpose_apply_derivative(tc, Gamma, mu);
+  if (piece.n_q == 6) {  // strain_index = 0..5
+    dQ.block<6, 6>(piece.q_offset, piece.q_offset) += D;
+    return;
+  }
   for (int r = 0; r < piece.n_q; ++r)
     for (int c = 0; c < piece.n_q; ++c)
       dQ(piece.q_offset + r, piece.q_offset + c) +=

@@ -5,6 +5,7 @@
 #include "rod/dynamics.hpp"
 #include "rod/force_jacobian.hpp"
 #include "rod/kinematics.hpp"
+#include "rod/recursive_forces.hpp"
 #include "rod/tendon.hpp"
 #include "sim/block_linear_solver.hpp"
 #include "sim/first_order.hpp"
@@ -39,6 +40,8 @@ struct Simulator::Impl final : RosenbrockProblem {
   Eigen::VectorXd zw;       // the rate of the first-order model's index-1 form (IDA, Rosenbrock) at a trial state
   Eigen::VectorXd drag_work;
   Eigen::MatrixXd dF_dv, jac_work;  // (n x n) Jacobian work
+  Eigen::VectorXd static_q;         // data holds rod::static_forces at static_q (if static_valid)
+  bool static_valid = false;
   double t = 0.0;
   bool need_reinit = true;
   bool failed = false;
@@ -61,6 +64,8 @@ struct Simulator::Impl final : RosenbrockProblem {
   Eigen::VectorXd rw_y, rw_atol;
   Eigen::MatrixXd W21, W22, S_work;
   Eigen::PartialPivLU<Eigen::MatrixXd> S_lu;
+  rod::RecursiveForceData recursive_forces;  // the residual's body forces (rod/recursive_forces.hpp)
+  Eigen::VectorXd body_forces;
   rod::ForceJacobianData force_jacobian;  // rodas: dF/dq analytic (rod/force_jacobian.hpp)
   Eigen::MatrixXd dtau_dq;
   Eigen::VectorXd jac_r0, jac_y;  // rodas: F at jac_y = [q; q_dot], evaluated with the Jacobian there
@@ -75,8 +80,8 @@ struct Simulator::Impl final : RosenbrockProblem {
         q(Eigen::VectorXd::Zero(n)), q_dot(Eigen::VectorXd::Zero(n)),
         tension(Eigen::VectorXd::Zero(model.n_tendons())), force(n), q_ddot(n), f_work(n),
         qw(Eigen::VectorXd::Zero(n)), qdw(Eigen::VectorXd::Zero(n)), zw(n), drag_work(n), dF_dv(n, n), jac_work(n, n),
-        H_llt(n), rw(2 * n, o.method == Method::rodas ? rodaspr2() : ros34pw2()), rw_y(2 * n), rw_atol(2 * n), W21(n, n), W22(n, n),
-        S_work(n, n), S_lu(n), force_jacobian(model), dtau_dq(n, n), jac_r0(n), jac_y(2 * n) {}
+        static_q(n), H_llt(n), rw(2 * n, o.method == Method::rodas ? rodaspr2() : ros34pw2()), rw_y(2 * n), rw_atol(2 * n), W21(n, n), W22(n, n),
+        S_work(n, n), S_lu(n), recursive_forces(model), body_forces(n), force_jacobian(model), dtau_dq(n, n), jac_r0(n), jac_y(2 * n) {}
 
   bool rosenbrock() const { return options.method == Method::rosenbrock_w || options.method == Method::rodas; }
 
@@ -86,6 +91,7 @@ struct Simulator::Impl final : RosenbrockProblem {
       qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
       qdw = Eigen::Map<const Eigen::VectorXd>(y_in + n, n);
       rod::dynamics(model, qw, qdw, data);
+      static_valid = false;
       rod::tendon_forces(model, qw, tension, data.tau);
       // M q_ddot = tau + F_gravity + F_drag + F_tip - C q_dot - D q_dot - K q   (13)
       force = data.tau + data.F_gravity + data.F_drag + data.F_tip - data.coriolis;
@@ -104,9 +110,18 @@ struct Simulator::Impl final : RosenbrockProblem {
     return 0;
   }
 
+  // rod::static_forces at q (the kinematics, F_gravity and F_tip) into data, unless data holds them at q already:
+  // a Rosenbrock step's Jacobian at the start of an interval follows the consistent rate at the same q.
+  void static_forces_at(const Eigen::VectorXd& q_in) {
+    if (static_valid && q_in == static_q) return;
+    rod::static_forces(model, q_in, data);
+    static_q = q_in;
+    static_valid = true;
+  }
+
   // First order: qdw at qw from D q_dot - F_drag = tau + F_gravity + F_tip - K q (warm start: previous qdw).
   bool first_order_rate() {
-    rod::static_forces(model, qw, data);
+    static_forces_at(qw);
     rod::tendon_forces(model, qw, tension, data.tau);
     f_work = data.tau + data.F_gravity + data.F_tip;  // (3): right side; D q_dot - F_drag(q_dot) = f_work
     f_work.noalias() -= model.K * qw;
@@ -129,6 +144,7 @@ struct Simulator::Impl final : RosenbrockProblem {
     if (options.dynamics == Dynamics::second_order) {
       qdw = Eigen::Map<const Eigen::VectorXd>(y_in + n, n);
       rod::dynamics(model, qw, qdw, data);
+      static_valid = false;
       rod::drag_force(model, data, qdw, drag_work, &dF_dv);
       M_llt.compute(data.M);
       if (M_llt.info() != Eigen::Success) return false;
@@ -163,19 +179,18 @@ struct Simulator::Impl final : RosenbrockProblem {
   }
 
   // The first-order model as a residual (eq. 3), what IDA and the first-order Rosenbrock methods evaluate: one pass
-  // of the forces, no drag Newton.
-  //   F(q, q_dot) = D q_dot - F_drag(q, q_dot) - tau(q) - F_gravity(q) - F_tip(q) + K q
-  // 0 ok, 1 recoverable (IDA retries with a smaller step). With dF_dv: also dF_drag/dq_dot there.
-  int residual(const double* y_in, const double* yp_in, double* r_out, Eigen::MatrixXd* dF_dv_out = nullptr) {
+  // of the forces, no drag Newton, the body wrenches' forces Q by the chain's recursion (rod/recursive_forces.hpp):
+  //   F(q, q_dot) = D q_dot + K q - tau(q) - Q(q, q_dot),  Q = F_gravity + F_tip + F_drag
+  // 0 ok, 1 recoverable (IDA retries with a smaller step).
+  int residual(const double* y_in, const double* yp_in, double* r_out) {
     qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
     zw = Eigen::Map<const Eigen::VectorXd>(yp_in, n);
-    rod::static_forces(model, qw, data);
+    rod::recursive_forces(model, qw, zw, recursive_forces, body_forces);
     rod::tendon_forces(model, qw, tension, data.tau);
-    rod::drag_force(model, data, zw, drag_work, dF_dv_out);
     Eigen::Map<Eigen::VectorXd> r(r_out, n);
     r.noalias() = model.D * zw;
     r.noalias() += model.K * qw;
-    r -= drag_work + data.tau + data.F_gravity + data.F_tip;
+    r -= body_forces + data.tau;
     return r.allFinite() ? 0 : 1;
   }
 
@@ -183,7 +198,7 @@ struct Simulator::Impl final : RosenbrockProblem {
   bool residual_rate_jacobian(const double* y_in, const double* z_in) {
     qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
     zw = Eigen::Map<const Eigen::VectorXd>(z_in, n);
-    rod::static_forces(model, qw, data);
+    static_forces_at(qw);
     rod::drag_force(model, data, zw, drag_work, &dF_dv);
     return dF_dv.allFinite();
   }
@@ -193,8 +208,8 @@ struct Simulator::Impl final : RosenbrockProblem {
   // The residual there is kept for the step's first stage (rhs()).
   bool residual_jacobian(const double* y_in, const double* z_in) {
     jac_r0_valid = false;
-    if (residual(y_in, z_in, jac_r0.data(), &dF_dv) != 0 || !dF_dv.allFinite()) return false;
-    // residual() left qw = q, zw = q_dot
+    if (residual(y_in, z_in, jac_r0.data()) != 0 || !residual_rate_jacobian(y_in, z_in)) return false;
+    // residual_rate_jacobian() left qw = q, zw = q_dot and the kinematics at q in data
     rod::force_jacobian(model, qw, zw, data, force_jacobian, W21);
     rod::tendon_jacobian(model, qw, tension, dtau_dq);
     W21 += dtau_dq - model.K;

@@ -4,3 +4,4 @@ softloop_add_test(rod_dynamics_test SOURCES dynamics_test.cpp DEPS softloop::rod
 softloop_add_test(rod_strain_domain_test SOURCES strain_domain_test.cpp DEPS softloop::rod LABELS unit)
 softloop_add_test(rod_allocation_test SOURCES allocation_test.cpp DEPS softloop::sim LABELS unit)
 softloop_add_test(rod_force_jacobian_test SOURCES force_jacobian_test.cpp DEPS softloop::rod LABELS unit)
+softloop_add_test(rod_recursive_forces_test SOURCES recursive_forces_test.cpp DEPS softloop::rod LABELS unit)

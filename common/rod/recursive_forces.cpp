@@ -1,0 +1,86 @@
+#include "rod/recursive_forces.hpp"
+
+#include "lie/adjoint.hpp"
+#include "lie/exp.hpp"
+#include "rod/kinematics.hpp"
+
+namespace softloop::rod {
+
+namespace {
+
+// T(-Gamma)^T W = W + sum_i c_i coad_Gamma^i W   (ad_{-Gamma}^T = coad_Gamma; the coefficients are even in Gamma)
+Vector6 T_neg_transpose_apply(const std::array<double, 4>& c, const Vector6& Gamma, const Vector6& W) {
+  Vector6 u = W, r = W;
+  for (std::size_t i = 0; i < 4; ++i) {
+    u = lie::coad_apply<double>(Gamma, u);
+    r += c[i] * u;
+  }
+  return r;
+}
+
+// Q[own rows of the piece] += B^T x
+void add_own_rows(const Piece& piece, const Vector6& x, Eigen::VectorXd& Q) {
+  for (int c = 0; c < piece.n_q; ++c) Q(piece.q_offset + c) += x(piece.strain_index[static_cast<std::size_t>(c)]);
+}
+
+}  // namespace
+
+RecursiveForceData::RecursiveForceData(const RodModel& model)
+    : beta(model.pieces.size(), Vector6::Zero()),
+      h_end(model.pieces.size(), lie::Pose::Identity()),
+      xi(model.pieces.size(), Vector6::Zero()),
+      c_end(model.pieces.size()) {}
+
+void recursive_forces(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot,
+                      RecursiveForceData& work, Eigen::VectorXd& Q) {
+  Q.setZero();
+  const bool water = model.water.rho_w != 0.0;
+  Eigen::Matrix3d R_b = model.base.topLeftCorner<3, 3>();  // the piece's base, world frame
+  Vector6 eta_b = Vector6::Zero();                          // ... its body velocity
+  for (std::size_t j = 0; j < model.pieces.size(); ++j) {
+    const Piece& piece = model.pieces[j];
+    const Vector6 xi = piece_strain(piece, q);
+    const Vector6 xi_dot = water ? piece_strain_rate(piece, q_dot) : Vector6::Zero();
+    Vector6 own = Vector6::Zero(), beta = Vector6::Zero();
+    for (const QuadraturePoint& qp : piece.points) {
+      const double s = qp.X;
+      const Vector6 Gamma = s * xi;
+      const lie::ExpMap<double> m = lie::exp_map<double>(Gamma);
+      // W = [0; gravity with buoyancy + drag]   (14f)
+      Vector6 W = Vector6::Zero();
+      W.segment<3>(lie::kLinear) = qp.buoyant_mass * ((R_b * m.R).transpose() * model.gravity);
+      if (water) {
+        const Vector6 eta = lie::Ad_inv_apply<double>(m.R, m.u, eta_b) +
+                            s * lie::T_apply<double>(m.c, Vector6(-Gamma), xi_dot);  // (9)
+        const Eigen::Vector3d v = eta.segment<3>(lie::kLinear);
+        W.segment<3>(lie::kLinear) -= (qp.drag.array() * v.array().abs() * v.array()).matrix();
+      }
+      own += (qp.weight * s) * T_neg_transpose_apply(m.c, Gamma, W);  // E^T W
+      if (j > 0) beta += qp.weight * lie::coAd_apply<double>(m.R, m.u, W);
+    }
+    add_own_rows(piece, own, Q);
+    const Vector6 Gamma = piece.length * xi;
+    const lie::ExpMap<double> m = lie::exp_map<double>(Gamma);
+    work.beta[j] = beta;
+    work.xi[j] = xi;
+    work.c_end[j] = m.c;
+    work.h_end[j].topLeftCorner<3, 3>() = m.R;
+    work.h_end[j].topRightCorner<3, 1>() = m.u;
+    if (water)
+      eta_b = lie::Ad_inv_apply<double>(m.R, m.u, eta_b) + piece.length * lie::T_apply<double>(m.c, Vector6(-Gamma), xi_dot);
+    R_b = R_b * m.R;
+  }
+  // backwards: the wrench at each piece's end, from the tip wrench W_tip = [R^T m_tip; R^T f_tip]   (14f)
+  Vector6 Wbar;
+  Wbar.segment<3>(lie::kAngular) = R_b.transpose() * model.tip_moment;
+  Wbar.segment<3>(lie::kLinear) = R_b.transpose() * model.tip_force;
+  for (std::size_t j = model.pieces.size(); j-- > 0;) {
+    const Piece& piece = model.pieces[j];
+    add_own_rows(piece, piece.length * T_neg_transpose_apply(work.c_end[j], Vector6(piece.length * work.xi[j]), Wbar), Q);
+    const lie::Pose& h = work.h_end[j];
+    Wbar = work.beta[j] + lie::coAd_apply<double>(Eigen::Matrix3d(h.topLeftCorner<3, 3>()),
+                                                  Eigen::Vector3d(h.topRightCorner<3, 1>()), Wbar);
+  }
+}
+
+}  // namespace softloop::rod
