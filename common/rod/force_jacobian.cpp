@@ -50,8 +50,8 @@ void transport(const Eigen::Matrix3d& R, const Eigen::Vector3d& u, const Matrix6
 // The velocity's own columns at arc length s on a piece: ad_{Ad^-1_h eta_b} E - s^2 d(T(Gamma) xi_dot)/dGamma B.
 Matrix6Xs velocity_own_columns(const Piece& piece, const lie::TangentCoefficients& tc, const Vector6& Gamma,
                                double s, const Vector6& xi_dot, const Vector6& eta_base_here, const Matrix6Xs& E) {
-  Matrix6Xs V = lie::ad<double>(eta_base_here) * E;
-  V += strain_columns(piece, lie::Matrix6d(-(s * s) * lie::T_apply_derivative(tc, Gamma, xi_dot)));
+  Matrix6Xs V = strain_columns(piece, lie::Matrix6d(-(s * s) * lie::T_apply_derivative(tc, Gamma, xi_dot)));
+  if (piece.q_offset > 0) V.noalias() += lie::ad<double>(eta_base_here) * E;  // the fixed base does not move
   return V;
 }
 
@@ -112,23 +112,29 @@ void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen
       own.noalias() += w * (E.bottomRows<3>().transpose() * Y_own);
       add_own_column_motion(piece, tc, Gamma, s, Vector6(w * W), dQ);
       if (o > 0) {
-        // C = the linear rows of Ad^-1_h = [-R^T u~, R^T];  P = [P3 R^T, 0]: d W_lin = P3 R^T J_b,ang on the base
-        Matrix36 C;
-        C.leftCols<3>() = -R.transpose() * lie::skew<double>(u);
-        C.rightCols<3>() = R.transpose();
-        Matrix36 P = Matrix36::Zero();
-        P.leftCols<3>() = P3 * R.transpose();
-        N_gravity.noalias() += w * (C.transpose() * P);
-        Y.noalias() += w * (C.transpose() * Y_own);
-        Z_gravity.noalias() += w * (E.bottomRows<3>().transpose() * P);
+        // In the piece's base axes a force x at the point is the wrench C^T x = [u~ R x; R x], C = [-R^T u~, R^T]
+        // the linear rows of Ad^-1_h; with G = (R gravity)~ = R P3 R^T:
+        //   gravity, d W_lin = P3 R^T J_b,ang on the base columns:  C^T P3 R^T = [u~ G; G],  E_lin^T P3 R^T = -(G R E_lin)^T
+        //   the base columns turn with this piece's coordinates, Ad^-1_h^T coad_bar(W) E = [X_a + u~ X_l; X_l],
+        //   X = -(R f)~ R [E_lin; E_ang]
+        const Eigen::Matrix3d u_skew = lie::skew<double>(u);
+        const Eigen::Matrix3d G = lie::skew<double>(Eigen::Vector3d(R * gravity));
+        const Eigen::Matrix3d F = lie::skew<double>(Eigen::Vector3d(R * W.segment<3>(lie::kLinear)));
+        const Matrix3Xs E_ang_b = R * E.topRows<3>(), E_lin_b = R * E.bottomRows<3>();
+        N_gravity.block<3, 3>(lie::kAngular, lie::kAngular).noalias() += w * (u_skew * G);
+        N_gravity.block<3, 3>(lie::kLinear, lie::kAngular) += w * G;
+        Z_gravity.leftCols<3>().noalias() -= w * (G * E_lin_b).transpose();
+        const Matrix3Xs linear = R * Y_own - F * E_ang_b;  // R Y_own + X_l
+        Y.topRows<3>().noalias() += w * (u_skew * linear - F * E_lin_b);
+        Y.bottomRows<3>() += w * linear;
         if (water) {
+          Matrix36 C;
+          C.leftCols<3>() = -R.transpose() * u_skew;
+          C.rightCols<3>() = R.transpose();
           const Matrix36 SC = slope.asDiagonal() * C;
           N_drag.noalias() += w * (C.transpose() * SC);
           Z_drag.noalias() += w * (E.bottomRows<3>().transpose() * SC);
         }
-        // the base columns turn with this piece's coordinates: Ad^-1_h^T coad_bar(W) E
-        const lie::Matrix6d A = lie::Ad_inv<double>(f.h);
-        Y.noalias() += w * (A.transpose() * (lie::coad_bar<double>(W) * E));
         beta += w * lie::coAd_apply<double>(R, u, W);
       }
     }
