@@ -186,11 +186,16 @@ struct Simulator::Impl final : RosenbrockProblem {
     qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
     zw = Eigen::Map<const Eigen::VectorXd>(yp_in, n);
     rod::recursive_forces(model, qw, zw, recursive_forces, body_forces);
+    return residual_from(body_forces, r_out);
+  }
+
+  // F = D q_dot + K q - tau - Q at (qw, zw), from the body wrenches' forces Q there.
+  int residual_from(const Eigen::VectorXd& Q, double* r_out) {
     rod::tendon_forces(model, qw, tension, data.tau);
     Eigen::Map<Eigen::VectorXd> r(r_out, n);
     r.noalias() = model.D * zw;
     r.noalias() += model.K * qw;
-    r -= body_forces + data.tau;
+    r -= Q + data.tau;
     return r.allFinite() ? 0 : 1;
   }
 
@@ -208,8 +213,11 @@ struct Simulator::Impl final : RosenbrockProblem {
   // The residual there is kept for the step's first stage (rhs()).
   bool residual_jacobian(const double* y_in, const double* z_in) {
     jac_r0_valid = false;
-    if (residual(y_in, z_in, jac_r0.data()) != 0 || !residual_rate_jacobian(y_in, z_in)) return false;
-    // residual_rate_jacobian() left qw = q, zw = q_dot and the kinematics at q in data
+    // residual_rate_jacobian() leaves qw = q, zw = q_dot, the kinematics, F_gravity, F_tip at q in data and F_drag
+    // in drag_work: the residual there from the same forces
+    if (!residual_rate_jacobian(y_in, z_in)) return false;
+    body_forces = data.F_gravity + data.F_tip + drag_work;
+    if (residual_from(body_forces, jac_r0.data()) != 0) return false;
     rod::force_jacobian(model, qw, zw, data, force_jacobian, W21);
     rod::tendon_jacobian(model, qw, tension, dtau_dq);
     W21 += dtau_dq - model.K;
