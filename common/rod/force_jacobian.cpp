@@ -63,9 +63,11 @@ ForceJacobianData::ForceJacobianData(const RodModel& model)
       work(Matrix6X::Zero(6, model.n_q())) {}
 
 void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot, RodData& data,
-                    ForceJacobianData& work, Eigen::MatrixXd& dQ) {
+                    ForceJacobianData& work, Eigen::VectorXd& Q, Eigen::MatrixXd& dQ, Eigen::MatrixXd& dQ_dv) {
   require_sized(model, data);
+  Q.setZero();
   dQ.setZero();
+  dQ_dv.setZero();
   const bool water = model.water.rho_w != 0.0;
   std::size_t k = 0;
   Vector6 eta_b = Vector6::Zero();  // the body velocity of the piece's base (the fixed base for the first piece)
@@ -85,6 +87,7 @@ void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen
     MatrixX6s Z_drag = MatrixX6s::Zero(n_j, 6);       // own x base, on V_b
     Vector6 beta = Vector6::Zero();
     auto own = dQ.block(o, o, n_j, n_j);
+    auto own_dv = dQ_dv.block(o, o, n_j, n_j);
     for (const QuadraturePoint& qp : piece.points) {
       const FrameState& f = data.points[k++];
       const double s = qp.X, w = qp.weight;
@@ -108,8 +111,10 @@ void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen
         W.segment<3>(lie::kLinear) -= (qp.drag.array() * v.array().abs() * v.array()).matrix();  // drag (14f)
         const Matrix6Xs V_own = velocity_own_columns(piece, tc, Gamma, s, xi_dot, eta_base_here, E);
         Y_own += slope.asDiagonal() * V_own.bottomRows<3>();
+        own_dv.noalias() += w * (E.bottomRows<3>().transpose() * (slope.asDiagonal() * E.bottomRows<3>()));
       }
       own.noalias() += w * (E.bottomRows<3>().transpose() * Y_own);
+      Q.segment(o, n_j).noalias() += w * (E.bottomRows<3>().transpose() * W.segment<3>(lie::kLinear));
       add_own_column_motion(piece, tc, Gamma, s, Vector6(w * W), dQ);
       if (o > 0) {
         // In the piece's base axes a force x at the point is the wrench C^T x = [u~ R x; R x], C = [-R^T u~, R^T]
@@ -160,7 +165,15 @@ void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen
       dQ.topLeftCorner(o, o).noalias() += Jb.transpose() * work.work.leftCols(o);
       dQ.block(0, o, o, n_j).noalias() += Jb.transpose() * Y;
       dQ.block(o, 0, n_j, o).noalias() += Z_gravity * Jb;
-      if (water) dQ.block(o, 0, n_j, o).noalias() += Z_drag * V_b.leftCols(o);
+      Q.head(o).noalias() += Jb.transpose() * beta;
+      if (water) {
+        dQ.block(o, 0, n_j, o).noalias() += Z_drag * V_b.leftCols(o);
+        // dQ/dq_dot = sum w J_v^T S J_v, J_v = [C J_b | E_lin]
+        work.work.leftCols(o).noalias() = N_drag * Jb;
+        dQ_dv.topLeftCorner(o, o).noalias() += Jb.transpose() * work.work.leftCols(o);
+        dQ_dv.block(o, 0, n_j, o).noalias() += Z_drag * Jb;
+        dQ_dv.block(0, o, o, n_j).noalias() += Jb.transpose() * Z_drag.transpose();
+      }
     }
   }
   // the tip wrench W = [R^T m; R^T f]: d W = [(R^T m)~; (R^T f)~] J_ang dq
@@ -175,6 +188,7 @@ void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen
     G.block<3, 3>(lie::kLinear, lie::kAngular) = lie::skew<double>(W_tip.segment<3>(lie::kLinear));
     work.work.noalias() = G * tip.J;
     dQ.noalias() += tip.J.transpose() * work.work;
+    Q.noalias() += tip.J.transpose() * W_tip;
   }
   // Backwards, with the distal wrench at each piece's end (Wbar_last = W_tip,
   // Wbar_{j-1} = beta_j + coAd_{h_end_j} Wbar_j):

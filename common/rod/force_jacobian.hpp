@@ -1,7 +1,8 @@
 #pragma once
 // The analytic Jacobian in q of the generalized forces of body wrenches (seed paper eq. 14f),
 //   Q(q, q_dot) = F_gravity(q) + F_tip(q) + F_drag(q, q_dot) = sum_p w_p J_p^T W_p + J_L^T W_tip,
-// what a Rosenbrock method needs for the first-order residual (eq. 3) instead of n residuals of differences.
+// what a Rosenbrock method needs for the first-order residual (eq. 3) instead of n residuals of differences
+// (with Q itself and dQ/dq_dot = dF_drag/dq_dot from the same pass).
 //   dQ/dq [k, m] = sum_p w_p (d_m J_p[:, k] . W_p + J_p[:, k] . d_m W_p)
 // On a serial PCS chain, for coordinate k of piece i and m of piece j (point p on piece P >= i, j):
 //   - the Jacobian moves (W fixed): d_m J_p[:, k] = ad_{J_k} J_m for i < j (a proximal column turns with the
@@ -32,9 +33,10 @@ struct ForceJacobianData {
   Matrix6X work;                 // (6 x n_q)
 };
 
-// dQ_dq (n_q x n_q) = dQ/dq at (q, q_dot), with data holding forward_kinematics at q (at any velocity, the
-// points' own columns at least: what static_forces leaves). No allocation.
+// At (q, q_dot), with data holding forward_kinematics at q (at any velocity, the points' own columns at least:
+// what static_forces leaves): Q (n_q), dQ_dq = dQ/dq and dQ_dq_dot = dQ/dq_dot = dF_drag/dq_dot (n_q x n_q). No
+// allocation.
 void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot, RodData& data,
-                    ForceJacobianData& work, Eigen::MatrixXd& dQ_dq);
+                    ForceJacobianData& work, Eigen::VectorXd& Q, Eigen::MatrixXd& dQ_dq, Eigen::MatrixXd& dQ_dq_dot);
 
 }  // namespace softloop::rod

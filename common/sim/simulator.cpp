@@ -208,17 +208,16 @@ struct Simulator::Impl final : RosenbrockProblem {
     return dF_dv.allFinite();
   }
 
-  // The Jacobian at (q, q_dot) = (y_in, z_in), analytic (RODASPR2 needs it): dF_dv = dF_drag/dq_dot and
-  //   W21 = -dF/dq = -K + dtau/dq + d(F_gravity + F_tip + F_drag)/dq   (rod/tendon.hpp, rod/force_jacobian.hpp).
-  // The residual there is kept for the step's first stage (rhs()).
+  // The Jacobian at (q, q_dot) = (y_in, z_in), analytic (RODASPR2 needs it), with the residual there from the same
+  // pass (kept for the step's first stage, rhs()): rod::force_jacobian gives Q = F_gravity + F_tip + F_drag,
+  // dF_dv = dF_drag/dq_dot and dQ/dq, so W21 = -dF/dq = -K + dtau/dq + dQ/dq   (rod/tendon.hpp).
   bool residual_jacobian(const double* y_in, const double* z_in) {
     jac_r0_valid = false;
-    // residual_rate_jacobian() leaves qw = q, zw = q_dot, the kinematics, F_gravity, F_tip at q in data and F_drag
-    // in drag_work: the residual there from the same forces
-    if (!residual_rate_jacobian(y_in, z_in)) return false;
-    body_forces = data.F_gravity + data.F_tip + drag_work;
-    if (residual_from(body_forces, jac_r0.data()) != 0) return false;
-    rod::force_jacobian(model, qw, zw, data, force_jacobian, W21);
+    qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
+    zw = Eigen::Map<const Eigen::VectorXd>(z_in, n);
+    static_forces_at(qw);  // the kinematics at q
+    rod::force_jacobian(model, qw, zw, data, force_jacobian, body_forces, W21, dF_dv);
+    if (residual_from(body_forces, jac_r0.data()) != 0 || !dF_dv.allFinite()) return false;
     rod::tendon_jacobian(model, qw, tension, dtau_dq);
     W21 += dtau_dq - model.K;
     jac_y.head(n) = qw;

@@ -232,7 +232,8 @@ void BM_RhsTerms_4section(benchmark::State& s) { rhs_terms(s, "octopus-4section-
 BENCHMARK(BM_RhsTerms_1section);
 BENCHMARK(BM_RhsTerms_4section);
 
-// The analytic dF/dq that RODASPR2 evaluates at every step: d(F_gravity + F_tip + F_drag)/dq and dtau/dq, at
+// The analytic dF/dq that RODASPR2 evaluates at every step: d(F_gravity + F_tip + F_drag)/dq (with the forces and
+// dF_drag/dq_dot from the same pass) and dtau/dq, at
 // the state of rhs_terms, on the kinematics the residual at that state leaves (compare res_us: the forward
 // differences it replaces took n residuals).
 void force_jacobian_cost(benchmark::State& state, const std::string& name) {
@@ -242,10 +243,11 @@ void force_jacobian_cost(benchmark::State& state, const std::string& name) {
   const int n = m->n_q();
   Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 0.3), q_dot = Eigen::VectorXd::Constant(n, 0.7);
   Eigen::VectorXd T = Eigen::VectorXd::Constant(m->n_tendons(), 1.0);
-  Eigen::MatrixXd dQ(n, n), dtau(n, n);
+  Eigen::MatrixXd dQ(n, n), dQ_dv(n, n), dtau(n, n);
+  Eigen::VectorXd Q(n);
   rod::static_forces(*m, q, data);
   for (auto _ : state) {
-    rod::force_jacobian(*m, q, q_dot, data, work, dQ);
+    rod::force_jacobian(*m, q, q_dot, data, work, Q, dQ, dQ_dv);
     rod::tendon_jacobian(*m, q, T, dtau);
     benchmark::DoNotOptimize(dQ.data());
     benchmark::DoNotOptimize(dtau.data());

@@ -1,5 +1,6 @@
 // The analytic dQ/dq of gravity, the tip wrench and drag (rod/force_jacobian.hpp) and dtau/dq
-// (rod/tendon.hpp) against central differences of the forces themselves, at large random strains and rates,
+// (rod/tendon.hpp) against central differences of the forces themselves (and Q, dQ/dq_dot of the same pass against
+// static_forces and drag_force), at large random strains and rates,
 // on the shipped arms and on test arms that exercise what those do not: a tip moment, several pieces per
 // section, no water, the linearized tendons.
 #include "rod/force_jacobian.hpp"
@@ -37,11 +38,17 @@ void expect_force_jacobian(const RodModel& m, std::uint32_t seed) {
   ForceJacobianData work(m);
   std::mt19937 rng(seed);
   const int n = m.n_q();
-  Eigen::MatrixXd dQ(n, n);
+  Eigen::MatrixXd dQ(n, n), dQ_dv(n, n), dF_dv(n, n);
+  Eigen::VectorXd Q(n), drag(n);
   for (int trial = 0; trial < 3; ++trial) {
     const Eigen::VectorXd q = random_vector(n, rng, 3.0), q_dot = random_vector(n, rng, 5.0);
-    forward_kinematics(m, q, data.zeros, data);  // what the residual's static_forces leaves
-    force_jacobian(m, q, q_dot, data, work, dQ);
+    static_forces(m, q, data);  // the kinematics at q (and F_gravity, F_tip)
+    force_jacobian(m, q, q_dot, data, work, Q, dQ, dQ_dv);
+    // Q and dQ/dq_dot against static_forces and drag_force at the same state
+    drag_force(m, data, q_dot, drag, &dF_dv);
+    const Eigen::VectorXd Q_ref = data.F_gravity + data.F_tip + drag;
+    EXPECT_LT((Q - Q_ref).cwiseAbs().maxCoeff(), 1e-12 * Q_ref.cwiseAbs().maxCoeff()) << m.name;
+    EXPECT_LT((dQ_dv - dF_dv).cwiseAbs().maxCoeff(), 1e-12 * (1e-300 + dF_dv.cwiseAbs().maxCoeff())) << m.name;
     Eigen::MatrixXd ref(n, n);
     for (int c = 0; c < n; ++c) {
       const double h = 1e-6;
