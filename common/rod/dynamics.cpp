@@ -73,6 +73,24 @@ struct PieceQuadraticForm {
       Y.noalias() += w * (A.transpose() * S_E);
     }
   }
+  // the same for S = [0; s] (a weight on the linear velocity only, as drag's): J_v = [C J_b | E_lin] with
+  // C = [-R^T u~, R^T] the linear rows of A
+  void add_linear(const Piece& piece, const Matrix6Xs& E, const lie::Pose& h, double w, const Eigen::Vector3d& s,
+                  Eigen::MatrixXd& H) {
+    const int o = piece.q_offset, n_j = piece.n_q;
+    const auto E_lin = E.bottomRows<3>();
+    const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 6> S_E = s.asDiagonal() * E_lin;
+    H.block(o, o, n_j, n_j).noalias() += w * (E_lin.transpose() * S_E);
+    if (o > 0) {
+      const Eigen::Matrix3d Rt = h.topLeftCorner<3, 3>().transpose();
+      Eigen::Matrix<double, 3, 6> C;
+      C.leftCols<3>() = -Rt * lie::skew<double>(Eigen::Vector3d(h.topRightCorner<3, 1>()));
+      C.rightCols<3>() = Rt;
+      const Eigen::Matrix<double, 3, 6> S_C = s.asDiagonal() * C;
+      N.noalias() += w * (C.transpose() * S_C);
+      Y.noalias() += w * (C.transpose() * S_E);
+    }
+  }
   // H += the base block J_b^T N J_b and the base-own block J_b^T Y; scratch: (6 x n_q) work
   void finish(const Piece& piece, const Matrix6X& J_b, Matrix6X& scratch, Eigen::MatrixXd& H) const {
     const int o = piece.q_offset;
@@ -193,9 +211,8 @@ void drag_force(const RodModel& model, RodData& data, const Eigen::VectorXd& q_d
       drag.add_force(E, f.h, qp.weight, drag_density(qp, v));  // (14f) drag
       if (potential) *potential += qp.weight * (qp.drag.array() * v.array().abs().cube()).sum() / 3.0;
       if (dF_dq_dot) {
-        Vector6 slope = Vector6::Zero();
-        slope.segment<3>(lie::kLinear) = -2.0 * (qp.drag.array() * v.array().abs()).matrix();
-        slope_form.add(piece, E, f.h, qp.weight, slope, *dF_dq_dot);  // d(14f)/dq_dot
+        const Eigen::Vector3d slope = -2.0 * (qp.drag.array() * v.array().abs()).matrix();
+        slope_form.add_linear(piece, E, f.h, qp.weight, slope, *dF_dq_dot);  // d(14f)/dq_dot
       }
     }
     drag.finish(piece, J_b, F_drag);
