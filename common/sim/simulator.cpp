@@ -64,9 +64,9 @@ struct Simulator::Impl final : RosenbrockProblem {
   Eigen::VectorXd rw_y, rw_atol;
   Eigen::MatrixXd W21, W22, S_work;
   Eigen::PartialPivLU<Eigen::MatrixXd> S_lu;
-  rod::RecursiveForceData recursive_forces;  // the residual's body forces (rod/recursive_forces.hpp)
+  rod::RecursiveForceData recursive_work;  // the residual's body forces (rod/recursive_forces.hpp)
   Eigen::VectorXd body_forces;
-  rod::ForceJacobianData force_jacobian;  // rodas: dF/dq analytic (rod/force_jacobian.hpp)
+  rod::ForceJacobianData jacobian_work;  // rodas: dF/dq analytic (rod/force_jacobian.hpp)
   Eigen::MatrixXd dtau_dq;
   Eigen::VectorXd jac_r0, jac_y;  // rodas: F at jac_y = [q; q_dot], evaluated with the Jacobian there
   bool jac_r0_valid = false;      // jac_r0 not yet taken by rhs()
@@ -81,7 +81,7 @@ struct Simulator::Impl final : RosenbrockProblem {
         tension(Eigen::VectorXd::Zero(model.n_tendons())), force(n), q_ddot(n), f_work(n),
         qw(Eigen::VectorXd::Zero(n)), qdw(Eigen::VectorXd::Zero(n)), zw(n), drag_work(n), dF_dv(n, n), jac_work(n, n),
         static_q(n), H_llt(n), rw(2 * n, o.method == Method::rodas ? rodaspr2() : ros34pw2()), rw_y(2 * n), rw_atol(2 * n), W21(n, n), W22(n, n),
-        S_work(n, n), S_lu(n), recursive_forces(model), body_forces(n), force_jacobian(model), dtau_dq(n, n), jac_r0(n), jac_y(2 * n) {}
+        S_work(n, n), S_lu(n), recursive_work(model), body_forces(n), jacobian_work(model), dtau_dq(n, n), jac_r0(n), jac_y(2 * n) {}
 
   bool rosenbrock() const { return options.method == Method::rosenbrock_w || options.method == Method::rodas; }
 
@@ -185,7 +185,7 @@ struct Simulator::Impl final : RosenbrockProblem {
   int residual(const double* y_in, const double* yp_in, double* r_out) {
     qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
     zw = Eigen::Map<const Eigen::VectorXd>(yp_in, n);
-    rod::recursive_forces(model, qw, zw, recursive_forces, body_forces);
+    rod::recursive_forces(model, qw, zw, recursive_work, body_forces);
     return residual_from(body_forces, r_out);
   }
 
@@ -216,7 +216,7 @@ struct Simulator::Impl final : RosenbrockProblem {
     qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
     zw = Eigen::Map<const Eigen::VectorXd>(z_in, n);
     static_forces_at(qw);  // the kinematics at q
-    rod::force_jacobian(model, qw, zw, data, force_jacobian, body_forces, W21, dF_dv);
+    rod::force_jacobian(model, qw, zw, data, jacobian_work, body_forces, W21, dF_dv);
     if (residual_from(body_forces, jac_r0.data()) != 0 || !dF_dv.allFinite()) return false;
     rod::tendon_jacobian(model, qw, tension, dtau_dq);
     W21 += dtau_dq - model.K;

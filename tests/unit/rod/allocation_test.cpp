@@ -1,9 +1,12 @@
 // No allocation in the physics right-hand side: malloc (which Eigen and operator new both use) is
-// interposed and counted while the terms of both models' right-hand sides are evaluated on preallocated RodData.
+// interposed and counted while the terms of both models' right-hand sides (and the first-order residual's forces and
+// Jacobian) are evaluated on preallocated RodData.
 #include "rod/config.hpp"
 #include "rod/data.hpp"
 #include "rod/dynamics.hpp"
+#include "rod/force_jacobian.hpp"
 #include "rod/kinematics.hpp"
+#include "rod/recursive_forces.hpp"
 #include "rod/tendon.hpp"
 #include "sim/first_order.hpp"
 #include "test_models.hpp"
@@ -41,6 +44,13 @@ TEST(Allocation, RightHandSideTermsAllocateNothing) {
     EXPECT_EQ(count([&] { static_forces(*m, q, data); }), 0) << name;
     EXPECT_EQ(count([&] { drag_force(*m, data, q_dot, F, &dF); }), 0) << name;
     EXPECT_EQ(count([&] { EXPECT_TRUE(first_order.solve(data, f, q_dot)); }), 0) << name;
+    // the first-order residual's recursive forces and RODASPR2's Jacobian pass
+    RecursiveForceData recursive(*m);
+    ForceJacobianData jacobian(*m);
+    Eigen::MatrixXd dQ(m->n_q(), m->n_q());
+    EXPECT_EQ(count([&] { recursive_forces(*m, q, q_dot, recursive, F); }), 0) << name;
+    EXPECT_EQ(count([&] { force_jacobian(*m, q, q_dot, data, jacobian, F, dQ, dF); }), 0) << name;
+    EXPECT_EQ(count([&] { tendon_jacobian(*m, q, T, dQ); }), 0) << name;
   }
 }
 

@@ -18,12 +18,7 @@
 namespace softloop::rod {
 namespace {
 
-Eigen::VectorXd random_vector(int n, std::mt19937& rng, double scale) {
-  std::normal_distribution<double> d(0.0, scale);
-  Eigen::VectorXd v(n);
-  for (int i = 0; i < n; ++i) v(i) = d(rng);
-  return v;
-}
+using test::random_vector;
 
 class Structure : public ::testing::TestWithParam<const char*> {};
 

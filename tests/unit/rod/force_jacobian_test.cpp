@@ -18,12 +18,7 @@
 namespace softloop::rod {
 namespace {
 
-Eigen::VectorXd random_vector(int n, std::mt19937& rng, double scale) {
-  std::normal_distribution<double> d(0.0, scale);
-  Eigen::VectorXd v(n);
-  for (int i = 0; i < n; ++i) v(i) = d(rng);
-  return v;
-}
+using test::random_vector;
 
 // Q(q) = F_gravity + F_tip + F_drag(q, q_dot) at fixed q_dot, what the first-order residual holds
 Eigen::VectorXd forces(const RodModel& m, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot, RodData& data) {
@@ -71,11 +66,9 @@ INSTANTIATE_TEST_SUITE_P(ReferenceArms, ForceJacobian,
                          ::testing::Values("octopus-1section.pbtxt", "octopus-1section-payload.pbtxt",
                                            "octopus-4section-tapered.pbtxt", "octopus-4section-cylindrical.pbtxt"));
 
-TEST(ForceJacobianTestArms, MatchesCentralDifferencesWithATipWrenchSeveralPiecesAndNoWater) {
-  const std::string gravity = "gravity { x: 0 y: 0 z: -9.81 }\nbase_orientation { w: 0.7071067811865476 x: 0 y: 0.7071067811865476 z: 0 }\n";
-  const std::string tip = "tip_force { x: 0.01 y: -0.02 z: 0.03 }\ntip_moment { x: 0.001 y: 0.002 z: -0.001 }\n";
-  expect_force_jacobian(*parse_model(test::one_section(0.2, 0.01, 3, "", std::string(test::kWater) + gravity + tip + "quadrature_points: 4\n", 300.0), "water"), 62);
-  expect_force_jacobian(*parse_model(test::one_section(0.2, 0.01, 2, "strains: [KAPPA_Y, KAPPA_Z, NU_X]", gravity + tip), "vacuum"), 63);
+TEST(ForceJacobianTestArms, MatchesCentralDifferencesWithATipWrenchSeveralPiecesAStrainMaskAndNoWater) {
+  std::uint32_t seed = 62;
+  for (const auto& m : test::force_test_arms()) expect_force_jacobian(*m, seed++);
 }
 
 TEST(TendonJacobian, MatchesCentralDifferencesInBothTendonForms) {
