@@ -29,6 +29,16 @@ Matrix6<S> Ad_inv(const Matrix4<S>& g) {
   return m;
 }
 
+// The linear rows of Ad_g^-1: [-R^T u~, R^T] (3 x 6), what a twist's linear velocity sees.
+template <class S>
+Eigen::Matrix<S, 3, 6> Ad_inv_linear_rows(const Matrix4<S>& g) {
+  const Matrix3<S> Rt = rotation<S>(g).transpose();
+  Eigen::Matrix<S, 3, 6> m;
+  m.template leftCols<3>() = -Rt * skew<S>(translation<S>(g));
+  m.template rightCols<3>() = Rt;
+  return m;
+}
+
 // coAd_g = [R u~R; 0 R] = Ad_g^-T: maps wrenches.
 template <class S>
 Matrix6<S> coAd(const Matrix4<S>& g) {

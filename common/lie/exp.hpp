@@ -233,6 +233,19 @@ Vector6<S> T_apply(const std::array<S, 4>& c, const Vector6<S>& Gamma, const V& 
   return r;
 }
 
+// T(Gamma)^T mu = mu + sum_i c_i (ad_Gamma^T)^i mu = mu + sum_i (-1)^i c_i coad_Gamma^i mu   (ad^T = -coad).
+template <class S, class V>
+Vector6<S> T_transpose_apply(const std::array<S, 4>& c, const Vector6<S>& Gamma, const V& mu) {
+  Vector6<S> w = mu;
+  Vector6<S> r = w;
+  for (int i = 0; i < 4; ++i) {
+    w = coad_apply<S>(Gamma, w);
+    const S c_i = c[static_cast<std::size_t>(i)];
+    r += (i % 2 == 0 ? -c_i : c_i) * w;
+  }
+  return r;
+}
+
 // Ad^-1_g v = [R^T v_a; R^T (v_l - u x v_a)] for g = [R u; 0 1].
 template <class S, class V>
 Vector6<S> Ad_inv_apply(const Matrix3<S>& R, const Vector3<S>& u, const V& v) {

@@ -3,20 +3,11 @@
 #include "lie/adjoint.hpp"
 #include "lie/exp.hpp"
 #include "rod/kinematics.hpp"
+#include "rod/point_loads.hpp"
 
 namespace softloop::rod {
 
 namespace {
-
-// Gravity with buoyancy on a cross-section, body frame: the wrench [0; (rho - rho_w) A R^T g], its force here
-Eigen::Vector3d gravity_force(const RodModel& model, const QuadraturePoint& qp, const FrameState& f) {
-  return qp.buoyant_mass * (f.g.topLeftCorner<3, 3>().transpose() * model.gravity);
-}
-
-// The drag law: force per length f_i = -drag_i |v_i| v_i on the body linear velocity v, body frame.
-Eigen::Vector3d drag_density(const QuadraturePoint& qp, const Eigen::Vector3d& v) {
-  return -(qp.drag.array() * v.array().abs() * v.array()).matrix();  // drag term of (14f)
-}
 
 // On piece j every point's Jacobian is J = [A J_b | E] with A = Ad^-1_h, h = exp(s xi_j^) the point's pose in
 // the piece's base frame, J_b (6 x q_offset) the Jacobian of the piece's base and E (6 x n_q of the piece) its
@@ -74,7 +65,7 @@ struct PieceQuadraticForm {
     }
   }
   // the same for S = [0; s] (a weight on the linear velocity only, as drag's): J_v = [C J_b | E_lin] with
-  // C = [-R^T u~, R^T] the linear rows of A
+  // C the linear rows of A
   void add_linear(const Piece& piece, const Matrix6Xs& E, const lie::Pose& h, double w, const Eigen::Vector3d& s,
                   Eigen::MatrixXd& H) {
     const int o = piece.q_offset, n_j = piece.n_q;
@@ -82,10 +73,7 @@ struct PieceQuadraticForm {
     const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 6> S_E = s.asDiagonal() * E_lin;
     H.block(o, o, n_j, n_j).noalias() += w * (E_lin.transpose() * S_E);
     if (o > 0) {
-      const Eigen::Matrix3d Rt = h.topLeftCorner<3, 3>().transpose();
-      Eigen::Matrix<double, 3, 6> C;
-      C.leftCols<3>() = -Rt * lie::skew<double>(Eigen::Vector3d(h.topRightCorner<3, 1>()));
-      C.rightCols<3>() = Rt;
+      const Eigen::Matrix<double, 3, 6> C = lie::Ad_inv_linear_rows<double>(h);
       const Eigen::Matrix<double, 3, 6> S_C = s.asDiagonal() * C;
       N.noalias() += w * (C.transpose() * S_C);
       Y.noalias() += w * (C.transpose() * S_E);
@@ -111,11 +99,7 @@ void add_tip_wrench(const RodModel& model, RodData& data) {
   data.F_tip.setZero();
   if (model.tip_force.isZero(0.0) && model.tip_moment.isZero(0.0)) return;
   const FrameState& tip = data.ends.back();
-  const Eigen::Matrix3d Rt = tip.g.topLeftCorner<3, 3>().transpose();
-  Vector6 W;
-  W.segment<3>(lie::kAngular) = Rt * model.tip_moment;
-  W.segment<3>(lie::kLinear) = Rt * model.tip_force;
-  data.F_tip.noalias() = tip.J.transpose() * W;  // (14f) tip wrench
+  data.F_tip.noalias() = tip.J.transpose() * tip_wrench(model, tip.g.topLeftCorner<3, 3>());  // (14f) tip wrench
 }
 
 }  // namespace
@@ -142,7 +126,7 @@ void dynamics(const RodModel& model, const Eigen::VectorXd& q, const Eigen::Vect
       const Vector6 mu = qp.inertia.cwiseProduct(f.eta);
       coriolis.add(E, f.h, qp.weight, qp.inertia.cwiseProduct(f.J_dot_q_dot) + lie::coad_apply<double>(f.eta, mu));
       // F += w J^T (gravity with buoyancy + drag), f_drag = [0; drag_density(v)]   (14f)
-      gravity.add_force(E, f.h, qp.weight, gravity_force(model, qp, f));
+      gravity.add_force(E, f.h, qp.weight, gravity_force(model, qp, f.g.topLeftCorner<3, 3>()));
       drag.add_force(E, f.h, qp.weight, drag_density(qp, f.eta.segment<3>(lie::kLinear)));
       if (with_C_matrix) {
         // C += w J^T (Mc J_dot + Cc(eta) J),  Cc = 1/2 (coad_eta Mc + Mc ad_eta + coad_bar(Mc eta))
@@ -174,7 +158,7 @@ void static_forces(const RodModel& model, const Eigen::VectorXd& q, RodData& dat
     for (const QuadraturePoint& qp : piece.points) {
       const FrameState& f = data.points[k++];
       const Matrix6Xs E = f.J.middleCols(piece.q_offset, piece.n_q);
-      gravity.add_force(E, f.h, qp.weight, gravity_force(model, qp, f));  // (14f)
+      gravity.add_force(E, f.h, qp.weight, gravity_force(model, qp, f.g.topLeftCorner<3, 3>()));  // (14f)
     }
     gravity.finish(piece, piece.q_offset > 0 ? data.ends[j - 1].J : data.scratch, data.F_gravity);
   }
@@ -211,8 +195,7 @@ void drag_force(const RodModel& model, RodData& data, const Eigen::VectorXd& q_d
       drag.add_force(E, f.h, qp.weight, drag_density(qp, v));  // (14f) drag
       if (potential) *potential += qp.weight * (qp.drag.array() * v.array().abs().cube()).sum() / 3.0;
       if (dF_dq_dot) {
-        const Eigen::Vector3d slope = -2.0 * (qp.drag.array() * v.array().abs()).matrix();
-        slope_form.add_linear(piece, E, f.h, qp.weight, slope, *dF_dq_dot);  // d(14f)/dq_dot
+        slope_form.add_linear(piece, E, f.h, qp.weight, drag_slope(qp, v), *dF_dq_dot);  // d(14f)/dq_dot
       }
     }
     drag.finish(piece, J_b, F_drag);

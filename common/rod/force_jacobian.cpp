@@ -2,8 +2,8 @@
 
 #include "lie/adjoint.hpp"
 #include "lie/exp.hpp"
-#include "lie/tangent_derivative.hpp"
 #include "rod/kinematics.hpp"
+#include "rod/point_loads.hpp"
 
 namespace softloop::rod {
 
@@ -60,6 +60,8 @@ Matrix6Xs velocity_own_columns(const Piece& piece, const lie::TangentCoefficient
 ForceJacobianData::ForceJacobianData(const RodModel& model)
     : V_ends(model.pieces.size(), Matrix6X::Zero(6, model.n_q())),
       beta(model.pieces.size(), Vector6::Zero()),
+      xi(model.pieces.size(), Vector6::Zero()),
+      end_coefficients(model.pieces.size()),
       work(Matrix6X::Zero(6, model.n_q())) {}
 
 void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot, RodData& data,
@@ -97,7 +99,7 @@ void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen
       const Vector6 Gamma = -s * xi;
       const lie::TangentCoefficients tc = lie::tangent_coefficients_with_slopes(Gamma);
       // W = [0; gravity + drag], d W_lin = P3 J_ang dq + S3 (V dq)_lin
-      const Eigen::Vector3d gravity = qp.buoyant_mass * (f.g.topLeftCorner<3, 3>().transpose() * model.gravity);
+      const Eigen::Vector3d gravity = gravity_force(model, qp, f.g.topLeftCorner<3, 3>());
       Vector6 W = Vector6::Zero();
       W.segment<3>(lie::kLinear) = gravity;
       const Eigen::Matrix3d P3 = lie::skew<double>(gravity);
@@ -107,8 +109,8 @@ void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen
         // eta = Ad^-1_h eta_b + E q_dot_j   (9), and its own columns in q
         const Vector6 eta_base_here = lie::Ad_inv_apply<double>(R, u, eta_b);
         const Eigen::Vector3d v = (eta_base_here + E * z_j).segment<3>(lie::kLinear);
-        slope = -2.0 * (qp.drag.array() * v.array().abs()).matrix();
-        W.segment<3>(lie::kLinear) -= (qp.drag.array() * v.array().abs() * v.array()).matrix();  // drag (14f)
+        slope = drag_slope(qp, v);
+        W.segment<3>(lie::kLinear) += drag_density(qp, v);  // (14f)
         const Matrix6Xs V_own = velocity_own_columns(piece, tc, Gamma, s, xi_dot, eta_base_here, E);
         Y_own += slope.asDiagonal() * V_own.bottomRows<3>();
         own_dv.noalias() += w * (E.bottomRows<3>().transpose() * (slope.asDiagonal() * E.bottomRows<3>()));
@@ -118,7 +120,7 @@ void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen
       add_own_column_motion(piece, tc, Gamma, s, Vector6(w * W), dQ);
       if (o > 0) {
         // In the piece's base axes a force x at the point is the wrench C^T x = [u~ R x; R x], C = [-R^T u~, R^T]
-        // the linear rows of Ad^-1_h; with G = (R gravity)~ = R P3 R^T:
+        // the linear rows of Ad^-1_h (lie::Ad_inv_linear_rows); with G = (R gravity)~ = R P3 R^T:
         //   gravity, d W_lin = P3 R^T J_b,ang on the base columns:  C^T P3 R^T = [u~ G; G],  E_lin^T P3 R^T = -(G R E_lin)^T
         //   the base columns turn with this piece's coordinates, Ad^-1_h^T coad_bar(W) E = [X_a + u~ X_l; X_l],
         //   X = -(R f)~ R [E_lin; E_ang]
@@ -133,9 +135,7 @@ void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen
         Y.topRows<3>().noalias() += w * (u_skew * linear - F * E_lin_b);
         Y.bottomRows<3>() += w * linear;
         if (water) {
-          Matrix36 C;
-          C.leftCols<3>() = -R.transpose() * u_skew;
-          C.rightCols<3>() = R.transpose();
+          const Matrix36 C = lie::Ad_inv_linear_rows<double>(f.h);
           const Matrix36 SC = slope.asDiagonal() * C;
           N_drag.noalias() += w * (C.transpose() * SC);
           Z_drag.noalias() += w * (E.bottomRows<3>().transpose() * SC);
@@ -144,6 +144,8 @@ void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen
       }
     }
     work.beta[j] = beta;
+    work.xi[j] = xi;
+    work.end_coefficients[j] = lie::tangent_coefficients_with_slopes(Vector6(-piece.length * xi));
     if (water && j + 1 < model.pieces.size()) {
       // the piece's end: eta and d eta / dq = [Ad^-1_h V_b | own columns], the next piece's eta_b and V_b
       const FrameState& end = data.ends[j];
@@ -154,8 +156,8 @@ void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen
       const Vector6 Gamma = -piece.length * xi;
       const Matrix6Xs E = end.J.middleCols(o, n_j);
       const Vector6 eta_base_here = lie::Ad_inv_apply<double>(R, u, eta_b);
-      V_end.middleCols(o, n_j) = velocity_own_columns(piece, lie::tangent_coefficients_with_slopes(Gamma), Gamma,
-                                                      piece.length, xi_dot, eta_base_here, E);
+      V_end.middleCols(o, n_j) =
+          velocity_own_columns(piece, work.end_coefficients[j], Gamma, piece.length, xi_dot, eta_base_here, E);
       eta_b = eta_base_here + E * z_j;
     }
     if (o > 0) {
@@ -180,9 +182,7 @@ void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen
   const FrameState& tip = data.ends.back();
   Vector6 W_tip = Vector6::Zero();
   if (!model.tip_force.isZero(0.0) || !model.tip_moment.isZero(0.0)) {
-    const Eigen::Matrix3d Rt = tip.g.topLeftCorner<3, 3>().transpose();
-    W_tip.segment<3>(lie::kAngular) = Rt * model.tip_moment;
-    W_tip.segment<3>(lie::kLinear) = Rt * model.tip_force;
+    W_tip = tip_wrench(model, tip.g.topLeftCorner<3, 3>());
     lie::Matrix6d G = lie::Matrix6d::Zero();
     G.block<3, 3>(lie::kAngular, lie::kAngular) = lie::skew<double>(W_tip.segment<3>(lie::kAngular));
     G.block<3, 3>(lie::kLinear, lie::kAngular) = lie::skew<double>(W_tip.segment<3>(lie::kLinear));
@@ -200,8 +200,7 @@ void force_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eigen
     const Piece& piece = model.pieces[j];
     const int o = piece.q_offset, n_j = piece.n_q;
     const FrameState& end = data.ends[j];
-    const Vector6 Gamma = -piece.length * piece_strain(piece, q);
-    add_own_column_motion(piece, lie::tangent_coefficients_with_slopes(Gamma), Gamma, piece.length, Wbar, dQ);
+    add_own_column_motion(piece, work.end_coefficients[j], Vector6(-piece.length * work.xi[j]), piece.length, Wbar, dQ);
     if (o > 0) {
       const Matrix6Xs L_E = lie::coad_bar<double>(Wbar) * end.J.middleCols(o, n_j);
       dQ.block(0, o, o, n_j).noalias() += end.J.leftCols(o).transpose() * L_E;

@@ -16,6 +16,7 @@
 //     piece's base, the previous piece's end: the same recursion as J = [Ad^-1_h J_b | E]).
 // Every piece's share is folded through J_b and V_b once per piece, as dynamics() folds M.
 
+#include "lie/tangent_derivative.hpp"
 #include "rod/data.hpp"
 #include "rod/model.hpp"
 
@@ -30,6 +31,8 @@ struct ForceJacobianData {
   explicit ForceJacobianData(const RodModel& model);
   std::vector<Matrix6X> V_ends;  // (pieces) d eta / dq at each piece's end (6 x n_q)
   std::vector<Vector6> beta;     // (pieces) sum_p w_p coAd_h W_p over the piece's points: at the piece's base
+  std::vector<Vector6> xi;       // (pieces) each piece's strain
+  std::vector<lie::TangentCoefficients> end_coefficients;  // (pieces) c_i and c_i' at each piece's end
   Matrix6X work;                 // (6 x n_q)
 };
 

@@ -3,20 +3,11 @@
 #include "lie/adjoint.hpp"
 #include "lie/exp.hpp"
 #include "rod/kinematics.hpp"
+#include "rod/point_loads.hpp"
 
 namespace softloop::rod {
 
 namespace {
-
-// T(-Gamma)^T W = W + sum_i c_i coad_Gamma^i W   (ad_{-Gamma}^T = coad_Gamma; the coefficients are even in Gamma)
-Vector6 T_neg_transpose_apply(const std::array<double, 4>& c, const Vector6& Gamma, const Vector6& W) {
-  Vector6 u = W, r = W;
-  for (std::size_t i = 0; i < 4; ++i) {
-    u = lie::coad_apply<double>(Gamma, u);
-    r += c[i] * u;
-  }
-  return r;
-}
 
 // Q[own rows of the piece] += B^T x
 void add_own_rows(const Piece& piece, const Vector6& x, Eigen::VectorXd& Q) {
@@ -48,14 +39,13 @@ void recursive_forces(const RodModel& model, const Eigen::VectorXd& q, const Eig
       const lie::ExpMap<double> m = lie::exp_map<double>(Gamma);
       // W = [0; gravity with buoyancy + drag]   (14f)
       Vector6 W = Vector6::Zero();
-      W.segment<3>(lie::kLinear) = qp.buoyant_mass * ((R_b * m.R).transpose() * model.gravity);
+      W.segment<3>(lie::kLinear) = gravity_force(model, qp, Eigen::Matrix3d(R_b * m.R));
       if (water) {
         const Vector6 eta = lie::Ad_inv_apply<double>(m.R, m.u, eta_b) +
                             s * lie::T_apply<double>(m.c, Vector6(-Gamma), xi_dot);  // (9)
-        const Eigen::Vector3d v = eta.segment<3>(lie::kLinear);
-        W.segment<3>(lie::kLinear) -= (qp.drag.array() * v.array().abs() * v.array()).matrix();
+        W.segment<3>(lie::kLinear) += drag_density(qp, eta.segment<3>(lie::kLinear));
       }
-      own += (qp.weight * s) * T_neg_transpose_apply(m.c, Gamma, W);  // E^T W
+      own += (qp.weight * s) * lie::T_transpose_apply<double>(m.c, Vector6(-Gamma), W);  // E^T W (c even in Gamma)
       if (j > 0) beta += qp.weight * lie::coAd_apply<double>(m.R, m.u, W);
     }
     add_own_rows(piece, own, Q);
@@ -71,12 +61,11 @@ void recursive_forces(const RodModel& model, const Eigen::VectorXd& q, const Eig
     R_b = R_b * m.R;
   }
   // backwards: the wrench at each piece's end, from the tip wrench W_tip = [R^T m_tip; R^T f_tip]   (14f)
-  Vector6 Wbar;
-  Wbar.segment<3>(lie::kAngular) = R_b.transpose() * model.tip_moment;
-  Wbar.segment<3>(lie::kLinear) = R_b.transpose() * model.tip_force;
+  Vector6 Wbar = tip_wrench(model, R_b);
   for (std::size_t j = model.pieces.size(); j-- > 0;) {
     const Piece& piece = model.pieces[j];
-    add_own_rows(piece, piece.length * T_neg_transpose_apply(work.c_end[j], Vector6(piece.length * work.xi[j]), Wbar), Q);
+    add_own_rows(piece, piece.length * lie::T_transpose_apply<double>(work.c_end[j], Vector6(-piece.length * work.xi[j]), Wbar),
+                 Q);
     const lie::Pose& h = work.h_end[j];
     Wbar = work.beta[j] + lie::coAd_apply<double>(Eigen::Matrix3d(h.topLeftCorner<3, 3>()),
                                                   Eigen::Vector3d(h.topRightCorner<3, 1>()), Wbar);

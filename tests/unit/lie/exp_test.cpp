@@ -87,6 +87,8 @@ TEST(Tangent, MatchesQuadratureOfAdjoint) {
       const Twist v = random_twist(rng, 1.0);
       const ExpMap<double> m = exp_map<double>(xi);
       EXPECT_LT((T_apply<double>(m.c, xi, v) - got * v).cwiseAbs().maxCoeff(), 1e-13 * (1.0 + theta * theta));
+      EXPECT_LT((T_transpose_apply<double>(m.c, xi, v) - got.transpose() * v).cwiseAbs().maxCoeff(),
+                1e-13 * (1.0 + theta * theta));
       // T from 3x3 blocks (the kinematics' form)
       EXPECT_LT((T_matrix<double>(m.c, xi) - expected).cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff())
           << "theta = " << theta;

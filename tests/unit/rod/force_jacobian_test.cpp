@@ -93,7 +93,9 @@ TEST(TendonJacobian, MatchesCentralDifferencesInBothTendonForms) {
       ref.col(c) = (tp - tm) / 2e-6;
     }
     EXPECT_LT((dtau - ref).cwiseAbs().maxCoeff(), 1e-7 * (1e-12 + ref.cwiseAbs().maxCoeff())) << form;
-    if (std::string(form) == "EXACT") EXPECT_GT(ref.cwiseAbs().maxCoeff(), 1e-3);
+    if (std::string(form) == "EXACT") {
+      EXPECT_GT(ref.cwiseAbs().maxCoeff(), 1e-3);
+    }
   }
 }
 
