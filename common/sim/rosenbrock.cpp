@@ -7,7 +7,20 @@ namespace softloop::sim {
 
 namespace {
 constexpr double kSafety = 0.9, kMaxGrowth = 4.0, kMinShrink = 0.2;
+// How much longer than the proposal an equal step toward the end time may be. Measured under 100 Hz babbling
+// (physics_bench, RODASPR2, four sections, rel 2e-3 and 3e-3): 1.1 takes 6-7 % fewer steps than 1.0 at tip errors
+// within 13 % of its; 1.2 another 1-2 % fewer, at errors up to 1.7x larger at rel 4e-3.
+constexpr double kStretch = 1.1;
+// A rejected attempt's error must fall below this fraction of the previous rejected one at the same y_n, or the
+// algebraic components are taken to be inconsistent (an error of order 4 falls 4x when h shrinks 0.7x).
+constexpr double kExpectedFall = 0.5;
 }  // namespace
+
+double step_toward(double remaining, double proposal, bool retry) {
+  if (retry || !(proposal > 0.0)) return std::min(remaining, proposal);
+  const double steps = std::ceil(remaining / (kStretch * proposal));
+  return steps <= 1.0 ? remaining : remaining / steps;
+}
 
 // Rang & Angermann 2005, table 4.
 const RosenbrockTableau& ros34pw2() {
@@ -79,10 +92,15 @@ std::string Rosenbrock::integrate(RosenbrockProblem& p, double& t, Eigen::Vector
   // W is to be evaluated at y: at the start; then a W-method's after a rejected attempt, a Rosenbrock method's
   // after an accepted step (a new y_n)
   bool stale = true;
+  bool retry = false;          // the last attempt was rejected (at this y_n)
+  double rejected_err = 0.0;   // ... with this error
+  bool projected = false;      // make_consistent was tried at this y_n
   while (t < t_end) {
     if (++attempts > max_steps) return "more than " + std::to_string(max_steps) + " step attempts before t = " + std::to_string(t_end);
-    const bool last = t + h_ >= t_end - 1e-12 * span;
-    const double h = last ? t_end - t : h_;
+    const double remaining = t_end - t;
+    const double balanced = step_toward(remaining, h_, retry);
+    const bool last = balanced >= remaining - 1e-12 * span;
+    const double h = last ? remaining : balanced;
     if (h < 1e-14 * std::max(1.0, std::abs(t))) return "step size underflow at t = " + std::to_string(t);
     bool ok = true;
     if (stale) {
@@ -132,6 +150,8 @@ std::string Rosenbrock::integrate(RosenbrockProblem& p, double& t, Eigen::Vector
       ++stats_.rejected;
       stale = tab.w_method;
       h_ = 0.25 * h;
+      retry = true;
+      rejected_err = 0.0;
       continue;
     }
     const double factor = std::clamp(kSafety * std::pow(std::max(err, 1e-10), exponent), kMinShrink, kMaxGrowth);
@@ -140,13 +160,24 @@ std::string Rosenbrock::integrate(RosenbrockProblem& p, double& t, Eigen::Vector
       y = Y_;
       t = last ? t_end : t + h;
       stale = !tab.w_method;
-      // a step clipped to the end time does not shrink the proposal carried into the next call
+      // a last step shorter than the proposal does not shrink the proposal carried into the next call
       const double proposal = h * factor;
       h_ = last && h < h_ ? std::max(h_, proposal) : proposal;
+      retry = projected = false;
     } else {
       ++stats_.rejected;
       stale = tab.w_method;
       h_ = h * std::min(1.0, factor);
+      // a second rejection at y_n whose error did not fall as it should with the smaller h
+      if (retry && rejected_err > 0.0 && err > kExpectedFall * rejected_err && !projected) {
+        projected = true;
+        if (p.make_consistent(y)) {
+          ++stats_.projections;
+          stale = true;
+        }
+      }
+      retry = true;
+      rejected_err = err;
     }
   }
   return "";

@@ -18,8 +18,13 @@
 // s right-hand sides and one factorization of M - h gamma W per step; no Newton iteration.
 // Step control: err = RMS(e_i / (rtol max(|y_n,i|, |y_n+1,i|) + atol_i)) <= 1 accepts;
 //   h_new = h min(4, max(0.2, 0.9 err^(-1/(p^+1)))), p^ the embedded order.
-// Every integrate() ends exactly on its end time (the last step is clipped); the unclipped step size proposed
-// by the controller carries into the next call, across an input change.
+// Every integrate() ends exactly on its end time: the span left is cut into the fewest equal steps no longer
+// than 1.1 h_new (step_toward), so that a call does not end on a sliver after full steps (each a Jacobian and
+// s right-hand sides); after a rejection h_new itself, clipped to the end time. The controller's proposal
+// carries into the next call, across an input change.
+// A DAE's algebraic components must be consistent with the constraints at y_n: their error does not vanish as
+// h -> 0. So a rejected attempt whose error did not halve although h shrank lets the problem project y_n onto
+// the constraints (make_consistent, once per y_n), and W is evaluated anew there.
 
 #include <Eigen/Core>
 
@@ -53,11 +58,20 @@ class RosenbrockProblem {
   virtual bool factor(double c) = 0;                                    // factor M - c W
   virtual bool solve(Eigen::VectorXd& b) = 0;                           // b <- (M - c W)^-1 b
   virtual void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) = 0;  // out = W v
+  // A DAE: solves the constraints for the algebraic components of y (M = diag(I, 0): the tail), in place;
+  // false if it cannot (an ODE: nothing to project).
+  virtual bool make_consistent(Eigen::VectorXd& /*y*/) { return false; }
 };
+
+// The next step size toward an end time `remaining` away, from the controller's proposal: remaining cut into the
+// fewest equal steps each at most 1.1 x proposal (one step, stretched, if remaining <= 1.1 x proposal); after a
+// rejection (retry) the proposal itself, clipped to remaining.
+double step_toward(double remaining, double proposal, bool retry);
 
 struct RosenbrockStats {
   long steps = 0;      // accepted steps
   long rejected = 0;   // rejected step attempts (error test or a failed evaluation)
+  long projections = 0;  // make_consistent calls that projected y_n
   long rhs_evals = 0;
   long w_evals = 0;    // W (Jacobian) evaluations
   long factorizations = 0;

@@ -312,6 +312,15 @@ struct Simulator::Impl final : RosenbrockProblem {
     b.head(n) += w_c * b.tail(n);
     return true;
   }
+  // First order: q_dot solved from eq. 3 at q (the drag Newton), y = [q; q_dot] in place.
+  bool make_consistent(Eigen::VectorXd& y_io) override {
+    if (options.dynamics == Dynamics::second_order) return false;
+    qw = y_io.head(n);
+    qdw = y_io.tail(n);  // the warm start
+    if (!first_order_rate()) return false;
+    y_io.tail(n) = qdw;
+    return true;
+  }
   void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) override {
     out.head(n) = v.tail(n);
     out.tail(n).noalias() = W21 * v.head(n);
@@ -455,6 +464,7 @@ struct Simulator::Impl final : RosenbrockProblem {
       nfi = w.rhs_evals;
       nje = w.w_evals;
       nsetups = w.factorizations;
+      s.projections = w.projections;
     } else if (options.method == Method::ida) {
       check(IDAGetNumSteps(ida.get(), &nst), "IDAGetNumSteps");
       check(IDAGetNumResEvals(ida.get(), &nfi), "IDAGetNumResEvals");
@@ -717,6 +727,7 @@ SolverStats Simulator::stats() const {
   s.rhs_evals += c.rhs_evals;
   s.jac_evals += c.jac_evals;
   s.lin_setups += c.lin_setups;
+  s.projections += c.projections;
   return s;
 }
 

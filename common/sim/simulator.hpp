@@ -101,6 +101,8 @@ struct SolverStats {
                        // evaluations), difference-quotient Jacobians' included (CVODE, ARKODE, IDA)
   long jac_evals = 0;  // Jacobian evaluations
   long lin_setups = 0; // factorizations of the Newton matrix
+  long projections = 0;  // the Rosenbrock methods, first order: rates re-solved from eq. 3 at a step's start,
+                         // when the error did not fall with the step size (sim/rosenbrock.hpp)
 };
 
 class Simulator {

@@ -85,9 +85,9 @@ TEST_P(Integration, TipWithinTenMicronsOfTheTightSolutionWithinTheWorkBudget) {
   const double seconds = kSamples * kDt;
   EXPECT_LE(s.steps / seconds, GetParam().max_steps_per_s);
   EXPECT_LE(s.rhs_evals / seconds, GetParam().max_rhs_per_s);
-  std::printf("%s %s %s: tip error %.2f um, %.0f steps/s, %.0f rhs/s, %.0f jac/s, %.0f lu/s\n", GetParam().config,
-              to_string(GetParam().dynamics).c_str(), to_string(GetParam().method).c_str(), err * 1e6, s.steps / seconds,
-              s.rhs_evals / seconds, s.jac_evals / seconds, s.lin_setups / seconds);
+  std::printf("%s %s %s: tip error %.2f um, %.0f steps/s, %.0f rhs/s, %.0f jac/s, %.0f lu/s, %ld projections\n",
+              GetParam().config, to_string(GetParam().dynamics).c_str(), to_string(GetParam().method).c_str(), err * 1e6,
+              s.steps / seconds, s.rhs_evals / seconds, s.jac_evals / seconds, s.lin_setups / seconds, s.projections);
   EXPECT_GT(s.rhs_evals, s.steps);
   EXPECT_GT(s.jac_evals, 0);
   EXPECT_GE(s.lin_setups, s.jac_evals);
@@ -118,19 +118,20 @@ INSTANTIATE_TEST_SUITE_P(ArmsModelsMethods, Integration,
                                            Case{k1, k1st, Method::esdirk, 3 * 0.6e-6, 300, 5000},
                                            Case{k4, k2nd, Method::esdirk, 3 * 55e-6, 400, 6500},
                                            Case{k4, k1st, Method::esdirk, 3 * 0.4e-6, 350, 6000},
-                                           Case{k1, k2nd, Method::rosenbrock_w, 3 * 2.6e-6, 800, 4000},
+                                           Case{k1, k2nd, Method::rosenbrock_w, 3 * 2.1e-6, 800, 4000},
                                            Case{k1, k1st, Method::rosenbrock_w, 3 * 0.25e-6, 1000, 4500},
-                                           Case{k4, k2nd, Method::rosenbrock_w, 3 * 36e-6, 1000, 4500},
-                                           Case{k4, k1st, Method::rosenbrock_w, 3 * 6.8e-6, 1000, 4500}),
+                                           Case{k4, k2nd, Method::rosenbrock_w, 3 * 29e-6, 1000, 4500},
+                                           Case{k4, k1st, Method::rosenbrock_w, 3 * 6.4e-6, 1000, 4500}),
                          case_name);
-// IDA and RODASPR2 integrate the first-order model only; RODASPR2 also 100x looser, where it takes 1.2 steps per
-// 10 ms input interval
+// IDA and RODASPR2 integrate the first-order model only; RODASPR2 also 100x looser, where it takes 1.2 (one
+// section) and 1.3 (four) steps per 10 ms input interval
 INSTANTIATE_TEST_SUITE_P(ArmsFirstOrderOnly, Integration,
                          ::testing::Values(Case{k1, k1st, Method::ida, 3 * 0.81e-6, 2500, 3500},
                                            Case{k4, k1st, Method::ida, 3 * 1.3e-6, 2500, 3000},
                                            Case{k1, k1st, Method::rodas, 3 * 0.15e-6, 500, 6000},
                                            Case{k4, k1st, Method::rodas, 3 * 0.20e-6, 500, 14000},
-                                           Case{k1, k1st, Method::rodas, 3 * 1.6e-6, 150, 1700, 100}),
+                                           Case{k1, k1st, Method::rodas, 3 * 1.6e-6, 150, 1700, 100},
+                                           Case{k4, k1st, Method::rodas, 3 * 15e-6, 200, 1200, 100}),
                          case_name);
 
 // The quadrature claims of the README and the shipped configs: Gauss-Legendre points per piece against a

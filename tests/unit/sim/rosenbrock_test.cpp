@@ -75,6 +75,72 @@ class IndexOne final : public RosenbrockProblem {
   Eigen::PartialPivLU<Eigen::Matrix2d> lu_;
 };
 
+// q' = z, 0 = -(z + K z |z| + q^3) (mass matrix diag(1, 0)), q(0) = 1: a constraint nonlinear in z, as the
+// first-order model's drag. make_consistent (if kProjects) solves it for z by Newton's method.
+template <bool kProjects>
+class NonlinearConstraint final : public RosenbrockProblem {
+ public:
+  static constexpr double K = 100.0;
+  static double constraint(double q, double z) { return z + K * z * std::abs(z) + q * q * q; }
+  bool rhs(const Eigen::VectorXd& y, Eigen::VectorXd& f) override {
+    f << y(1), -constraint(y(0), y(1));
+    return true;
+  }
+  bool set_w(const Eigen::VectorXd& y) override {
+    W_ << 0.0, 1.0, -3.0 * y(0) * y(0), -(1.0 + 2.0 * K * std::abs(y(1)));
+    return true;
+  }
+  bool factor(double c) override {
+    Eigen::Matrix2d A = -c * W_;
+    A(0, 0) += 1.0;
+    lu_.compute(A);
+    return std::abs(A.determinant()) > 0.0;
+  }
+  bool solve(Eigen::VectorXd& b) override {
+    b = lu_.solve(Eigen::Vector2d(b));
+    return true;
+  }
+  void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) override { out = W_ * v; }
+  bool make_consistent(Eigen::VectorXd& y) override {
+    if (!kProjects) return false;
+    for (int i = 0; i < 100 && std::abs(constraint(y(0), y(1))) > 1e-15; ++i)
+      y(1) -= constraint(y(0), y(1)) / (1.0 + 2.0 * K * std::abs(y(1)));
+    return true;
+  }
+
+ private:
+  Eigen::Matrix2d W_;
+  Eigen::PartialPivLU<Eigen::Matrix2d> lu_;
+};
+
+// y' = -y^2 as Riccati, with the time t as a second component (t' = 1), whose values at each W evaluation (every
+// step's start, for RODASPR2) are kept.
+class ClockedRiccati final : public RosenbrockProblem {
+ public:
+  bool rhs(const Eigen::VectorXd& y, Eigen::VectorXd& f) override {
+    f << -y(0) * y(0), 1.0;
+    return true;
+  }
+  bool set_w(const Eigen::VectorXd& y) override {
+    w_ = -2.0 * y(0);
+    step_starts.push_back(y(1));
+    return true;
+  }
+  bool factor(double c) override {
+    d_ = 1.0 - c * w_;
+    return d_ != 0.0;
+  }
+  bool solve(Eigen::VectorXd& b) override {
+    b(0) /= d_;
+    return true;
+  }
+  void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) override { out << w_ * v(0), 0.0; }
+  std::vector<double> step_starts;
+
+ private:
+  double w_ = 0.0, d_ = 1.0;
+};
+
 // The largest error at t = 1 after n calls of length 1 / n with a tolerance that accepts every step: from the
 // second call on, each call is one step of h = 1 / n (the proposal carried over is at least the call's length;
 // the first call climbs from 1e-4).
@@ -167,6 +233,75 @@ TEST(Rosenbrock, Rodaspr2FallsToOrderOneWithAnInexactW) {
 TEST(Rosenbrock, Rodaspr2IsOfOrderFourOnAnOdeAndAnIndexOneDae) {
   expect_order(observed_orders<Riccati<>>(rodaspr2()), 4.0, "ODE");
   expect_order(observed_orders<IndexOne<>>(rodaspr2()), 4.0, "index-1 DAE");
+}
+
+}  // namespace
+}  // namespace softloop::sim
+
+namespace softloop::sim {
+namespace {
+
+TEST(Rosenbrock, StepTowardCutsTheSpanLeftIntoEqualSteps) {
+  EXPECT_DOUBLE_EQ(step_toward(10.0, 4.0, false), 10.0 / 3.0);  // not 4, 4, 2
+  EXPECT_DOUBLE_EQ(step_toward(10.0, 8.6, false), 5.0);         // not 8.6, 1.4
+  EXPECT_DOUBLE_EQ(step_toward(10.0, 9.5, false), 10.0);        // one step, 5 % longer than proposed
+  EXPECT_DOUBLE_EQ(step_toward(10.0, 12.0, false), 10.0);
+  EXPECT_DOUBLE_EQ(step_toward(10.0, 2.0, false), 10.0 / 5.0);
+  // after a rejection the proposal, clipped
+  EXPECT_DOUBLE_EQ(step_toward(10.0, 4.0, true), 4.0);
+  EXPECT_DOUBLE_EQ(step_toward(10.0, 9.5, true), 9.5);
+  EXPECT_DOUBLE_EQ(step_toward(10.0, 12.0, true), 10.0);
+}
+
+// A call does not end on a sliver after full steps.
+TEST(Rosenbrock, ACallEndsOnEqualSteps) {
+  ClockedRiccati p;
+  Rosenbrock integrator(2, rodaspr2());
+  Eigen::VectorXd y(2);
+  y << 1.0, 0.0;
+  const Eigen::VectorXd atol = Eigen::VectorXd::Constant(2, 1e-9);
+  double t = 0.0;
+  ASSERT_EQ(integrator.integrate(p, t, y, 1.0, 1e-9, atol, 10000), "");
+  p.step_starts.clear();
+  ASSERT_EQ(integrator.integrate(p, t, y, 2.0, 1e-9, atol, 10000), "");
+  EXPECT_EQ(integrator.stats().rejected, 0);
+  const std::vector<double>& s = p.step_starts;
+  ASSERT_GE(s.size(), 5u);
+  EXPECT_DOUBLE_EQ(s.front(), 1.0);
+  // each step cuts the span left into equal ones; on this smooth stretch the controller asks for ever longer
+  // steps, so the steps do not shorten, and the call ends on a step as long as the one before it
+  for (std::size_t i = 2; i < s.size(); ++i) EXPECT_GE(s[i] - s[i - 1], s[i - 1] - s[i - 2] - 1e-12) << i;
+  EXPECT_NEAR(2.0 - s.back(), s.back() - s[s.size() - 2], 1e-12);
+  EXPECT_NEAR(y(0), 1.0 / 3.0, 1e-8);
+}
+
+// A start inconsistent with a constraint nonlinear in z: the error does not fall with h and the step size
+// underflows, unless the problem projects y onto the constraint.
+TEST(Rosenbrock, AnInconsistentAlgebraicStateIsProjected) {
+  const Eigen::VectorXd atol = Eigen::VectorXd::Constant(2, 1e-8);
+  for (double z0 : {0.0, -0.05, 3.0}) {
+    Eigen::VectorXd y(2), y_consistent(2);
+    y << 1.0, z0;
+    y_consistent << 1.0, z0;
+    NonlinearConstraint<true> projecting;
+    projecting.make_consistent(y_consistent);
+    Rosenbrock integrator(2, rodaspr2()), reference(2, rodaspr2());
+    double t = 0.0, t_ref = 0.0;
+    ASSERT_EQ(integrator.integrate(projecting, t, y, 1.0, 1e-6, atol, 10000), "") << z0;
+    EXPECT_EQ(integrator.stats().projections, 1) << z0;
+    ASSERT_EQ(reference.integrate(projecting, t_ref, y_consistent, 1.0, 1e-6, atol, 10000), "") << z0;
+    EXPECT_EQ(reference.stats().projections, 0) << z0;
+    EXPECT_NEAR(y(0), y_consistent(0), 1e-6) << z0;
+
+    NonlinearConstraint<false> not_projecting;
+    Rosenbrock failing(2, rodaspr2());
+    y << 1.0, z0;
+    t = 0.0;
+    EXPECT_NE(failing.integrate(not_projecting, t, y, 1.0, 1e-6, atol, 10000).find("step size underflow"),
+              std::string::npos)
+        << z0;
+    EXPECT_EQ(failing.stats().projections, 0) << z0;
+  }
 }
 
 }  // namespace
