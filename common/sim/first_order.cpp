@@ -31,7 +31,7 @@ double FirstOrderSolver::evaluate(rod::RodData& data, const Eigen::VectorXd& f, 
 
 void FirstOrderSolver::restart() { hessian_ready_ = false; }
 
-bool FirstOrderSolver::solve(rod::RodData& data, const Eigen::VectorXd& f, Eigen::VectorXd& q_dot) {
+bool FirstOrderSolver::solve(rod::RodData& data, const Eigen::VectorXd& f, Eigen::VectorXd& q_dot, double tolerance) {
   if (model_.water.rho_w == 0.0 || model_.water.C_x + model_.water.C_n == 0.0) {
     q_dot = D_llt_.solve(f);  // linear: D q_dot = f
     return q_dot.allFinite();
@@ -42,7 +42,7 @@ bool FirstOrderSolver::solve(rod::RodData& data, const Eigen::VectorXd& f, Eigen
   double last_residual = std::numeric_limits<double>::infinity();
   bool refresh = !hessian_ready_;
   for (int iteration = 1; iteration <= 50; ++iteration) {
-    if (residual <= 1e-12 * f_scale) return true;
+    if (residual <= tolerance * f_scale) return true;
     // The Newton matrix H = D - dF_drag/dq_dot: kept, factored, from an earlier iterate (of this call or an
     // earlier one: a chord step) while each step shrinks the residual kChordContraction times; evaluated at
     // q_dot otherwise.
@@ -86,7 +86,7 @@ bool FirstOrderSolver::solve(rod::RodData& data, const Eigen::VectorXd& f, Eigen
     residual = G_.lpNorm<Eigen::Infinity>();
     if (!q_dot.allFinite()) return false;
   }
-  return residual <= 1e-9 * f_scale;
+  return residual <= 1e3 * tolerance * f_scale;
 }
 
 }  // namespace softloop::sim

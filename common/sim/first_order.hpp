@@ -22,9 +22,14 @@ class FirstOrderSolver {
  public:
   explicit FirstOrderSolver(const rod::RodModel& model);
 
-  // Solves for q_dot at q (data must hold forward_kinematics at q) and right side f; q_dot holds the warm
-  // start on entry and the solution on return. Returns false if it did not converge. No allocation.
-  bool solve(rod::RodData& data, const Eigen::VectorXd& f, Eigen::VectorXd& q_dot);
+  // The residual |D q_dot - F_drag - f|_inf the solution reaches, relative to |f|_inf: what the explicit
+  // form's right-hand side needs (its derivatives are taken by differences).
+  static constexpr double kTight = 1e-12;
+
+  // Solves for q_dot at q (data must hold forward_kinematics at q) and right side f to a relative residual of
+  // tolerance; q_dot holds the warm start on entry and the solution on return. Returns false if it did not
+  // converge (within 50 iterations, to 1000 x tolerance). No allocation.
+  bool solve(rod::RodData& data, const Eigen::VectorXd& f, Eigen::VectorXd& q_dot, double tolerance = kTight);
 
   // Forgets the kept Hessian (a new state: the next solve evaluates it first).
   void restart();

@@ -119,20 +119,30 @@ struct Simulator::Impl final : RosenbrockProblem {
     static_valid = true;
   }
 
-  // First order: qdw at qw from D q_dot - F_drag = tau + F_gravity + F_tip - K q (warm start: previous qdw).
-  bool first_order_rate() {
+  // First order: qdw at qw from D q_dot - F_drag = tau + F_gravity + F_tip - K q (warm start: previous qdw), to a
+  // residual of tolerance relative to the right side.
+  bool first_order_rate(double tolerance = FirstOrderSolver::kTight) {
     static_forces_at(qw);
     rod::tendon_forces(model, qw, tension, data.tau);
     f_work = data.tau + data.F_gravity + data.F_tip;  // (3): right side; D q_dot - F_drag(q_dot) = f_work
     f_work.noalias() -= model.K * qw;
     if (!qdw.allFinite()) qdw.setZero();
-    return first_order.solve(data, f_work, qdw) && qdw.allFinite();
+    return first_order.solve(data, f_work, qdw, tolerance) && qdw.allFinite();
+  }
+
+  // The index-1 form's consistent rate (IDA, the Rosenbrock methods): eq. 3's residual 1e-8 of its right side,
+  // far below what the integrators leave within a step. Measured under 100 Hz babbling (physics_bench, RODASPR2 rel
+  // 3e-3, four sections): 5.4 drag evaluations per input change instead of kTight's 7.1, the same steps, tip errors
+  // within 1e-5 of kTight's.
+  static constexpr double kConsistentRate = 1e-8;
+  bool index_one() const {
+    return options.dynamics == Dynamics::first_order && (options.method == Method::ida || rosenbrock());
   }
 
   // The first-order model's q_dot at the current state q.
   void update_first_order_rate() {
     qw = q;
-    first_order_rate();
+    first_order_rate(index_one() ? kConsistentRate : FirstOrderSolver::kTight);
     q_dot = qdw;
   }
 
@@ -317,7 +327,7 @@ struct Simulator::Impl final : RosenbrockProblem {
     if (options.dynamics == Dynamics::second_order) return false;
     qw = y_io.head(n);
     qdw = y_io.tail(n);  // the warm start
-    if (!first_order_rate()) return false;
+    if (!first_order_rate(kConsistentRate)) return false;
     y_io.tail(n) = qdw;
     return true;
   }
@@ -498,9 +508,7 @@ struct Simulator::Impl final : RosenbrockProblem {
   //   IDA: IDAReInit (counters restart as CVODE's). IDA and the first-order Rosenbrock methods start from q_dot
   //        solved at the current input (a consistent start of the index-1 form).
   void reinit() {
-    if (options.dynamics == Dynamics::first_order &&
-        (options.method == Method::ida || rosenbrock()))
-      update_first_order_rate();
+    if (index_one()) update_first_order_rate();
     write_state();
     if (rosenbrock()) {
       if (fresh_step_size) rw.restart();
