@@ -212,7 +212,7 @@ void BM_Babbling_4section_first(benchmark::State& s) { babbling(s, "octopus-4sec
 BENCHMARK(BM_Babbling_1section_second) SOFTLOOP_BABBLING_ARGS->Args({2, 300});
 BENCHMARK(BM_Babbling_1section_first) SOFTLOOP_BABBLING_ARGS->Args({3, 0})->Args({3, 100})->Args({0, 100})->Args({4, 0})->Args({4, 100})->Args({4, 1000})->Args({4, 3000});
 BENCHMARK(BM_Babbling_4section_second) SOFTLOOP_BABBLING_ARGS->Args({1, 3});
-BENCHMARK(BM_Babbling_4section_first) SOFTLOOP_BABBLING_ARGS->Args({3, 0})->Args({3, 30})->Args({4, 0})->Args({4, 100})->Args({4, 200})->Args({4, 300})->Args({4, 1000})->Args({4, 3000});
+BENCHMARK(BM_Babbling_4section_first) SOFTLOOP_BABBLING_ARGS->Args({3, 0})->Args({3, 30})->Args({4, 0})->Args({4, 100})->Args({4, 200})->Args({4, 250})->Args({4, 300})->Args({4, 1000})->Args({4, 3000});
 
 // One second-order right-hand side's terms: kinematics, M, C q_dot, forces, tendons (the LLT solve excluded).
 void rhs_terms(benchmark::State& state, const std::string& name) {

@@ -204,7 +204,8 @@ TEST(Rosenbrock, TableausAreConsistentAndStifflyAccurate) {
 TEST(Rosenbrock, FromTheSecondCallEachCallIsOneStep) {
   long steps = 0;
   error_at_one<Riccati<>>(rodaspr2(), 40, &steps);
-  // the first call: 1e-4, 4e-4, 1.6e-3, 6.4e-3, then the remainder of 0.025
+  // the first call climbs from 1e-4, 4x a step, each step the span left cut evenly: 1.1e-4, 4.8e-4, 2.0e-3, 7.5e-3,
+  // then the last 1.5e-2
   EXPECT_EQ(steps, 39 + 5);
 }
 
