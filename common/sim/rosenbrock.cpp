@@ -9,7 +9,7 @@ namespace {
 constexpr double kSafety = 0.9, kMaxGrowth = 4.0, kMinShrink = 0.2;
 // How much longer than the proposal an equal step toward the end time may be. Measured under 100 Hz babbling
 // (physics_bench, RODASPR2, four sections, rel 2e-3 and 3e-3): 1.1 takes 6-7 % fewer steps than 1.0 at tip errors
-// within 13 % of its; 1.2 another 1-2 % fewer, at errors up to 1.7x larger at rel 4e-3.
+// within 13 % of its; 1.2 another 1-2 % fewer, at errors up to 1.3x larger (rel 4e-3).
 constexpr double kStretch = 1.1;
 // A rejected attempt's error must fall below this fraction of the previous rejected one at the same y_n, or the
 // algebraic components are taken to be inconsistent (an error of order 4 falls 4x when h shrinks 0.7x).

@@ -133,7 +133,7 @@ struct Simulator::Impl final : RosenbrockProblem {
   // The index-1 form's consistent rate (IDA, the Rosenbrock methods): eq. 3's residual 1e-8 of its right side,
   // far below what the integrators leave within a step. Measured under 100 Hz babbling (physics_bench, RODASPR2 rel
   // 3e-3, four sections): 5.4 drag evaluations per input change instead of kTight's 7.1, the same steps, tip errors
-  // within 1e-5 of kTight's.
+  // within 1e-4 um of kTight's.
   static constexpr double kConsistentRate = 1e-8;
   bool index_one() const {
     return options.dynamics == Dynamics::first_order && (options.method == Method::ida || rosenbrock());

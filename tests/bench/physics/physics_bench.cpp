@@ -9,6 +9,8 @@
 // Babbling counters, all per simulated second except the last three:
 //   steps, rhs, jac, lu    integrator steps, right-hand sides (those of difference-quotient Jacobians included),
 //                          Jacobians, factorizations of the Newton matrix
+//   proj                   the Rosenbrock methods, first order: rates re-solved from eq. 3 after a rejection
+//                          (SolverStats::projections)
 //   rhs_us                 the cost of one right-hand side of this model [us] (Simulator::right_hand_side),
 //                          timed in the same process
 //   res_us                 first order: the cost of one residual of eq. 3 [us] (Simulator::first_order_residual,
@@ -196,6 +198,7 @@ void babbling(benchmark::State& state, const std::string& name, sim::Dynamics dy
   state.counters["rhs"] = static_cast<double>(s.rhs_evals - before.rhs_evals) / simulated;
   state.counters["jac"] = static_cast<double>(s.jac_evals - before.jac_evals) / simulated;
   state.counters["lu"] = static_cast<double>(s.lin_setups - before.lin_setups) / simulated;
+  state.counters["proj"] = static_cast<double>(s.projections - before.projections) / simulated;
   state.counters["rhs_us"] = rhs_us;
   if (dyn == sim::Dynamics::first_order) state.counters["res_us"] = residual_cost_us(m);
   state.counters["work"] = cpu / simulated * 1e6 / rhs_us;
