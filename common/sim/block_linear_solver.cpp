@@ -1,5 +1,7 @@
 #include "sim/block_linear_solver.hpp"
 
+#include "sim/finite.hpp"
+
 #include <nvector/nvector_serial.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
@@ -31,7 +33,7 @@ int setup(SUNLinearSolver ls, SUNMatrix A) {
   // S = A22 - c A21
   c.S = Am.bottomRightCorner(n, n) - c12 * Am.bottomLeftCorner(n, n);
   c.lu.compute(c.S);
-  return c.S.allFinite() && c.lu.matrixLU().diagonal().cwiseAbs().minCoeff() > 0.0 ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
+  return all_finite(c.S) && c.lu.matrixLU().diagonal().cwiseAbs().minCoeff() > 0.0 ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
 }
 
 int solve(SUNLinearSolver ls, SUNMatrix A, N_Vector x, N_Vector b, realtype) {
@@ -47,7 +49,7 @@ int solve(SUNLinearSolver ls, SUNMatrix A, N_Vector x, N_Vector b, realtype) {
   xv.head(n) = bv.head(n);
   xv.tail(n) = c.lu.solve(c.rhs);
   xv.head(n) -= c12 * xv.tail(n);
-  return xv.allFinite() ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_REC;
+  return all_finite(xv) ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_REC;
 }
 
 int free_solver(SUNLinearSolver ls) {

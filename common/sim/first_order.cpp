@@ -1,6 +1,7 @@
 #include "sim/first_order.hpp"
 
 #include "rod/dynamics.hpp"
+#include "sim/finite.hpp"
 
 #include <cmath>
 #include <limits>
@@ -34,7 +35,7 @@ void FirstOrderSolver::restart() { hessian_ready_ = false; }
 bool FirstOrderSolver::solve(rod::RodData& data, const Eigen::VectorXd& f, Eigen::VectorXd& q_dot, double tolerance) {
   if (model_.water.rho_w == 0.0 || model_.water.C_x + model_.water.C_n == 0.0) {
     q_dot = D_llt_.solve(f);  // linear: D q_dot = f
-    return q_dot.allFinite();
+    return all_finite(q_dot);
   }
   const double f_scale = f.lpNorm<Eigen::Infinity>() + 1e-300;
   double phi = evaluate(data, f, q_dot, G_);
@@ -84,7 +85,7 @@ bool FirstOrderSolver::solve(rod::RodData& data, const Eigen::VectorXd& f, Eigen
     phi = phi_trial;
     last_residual = residual;
     residual = G_.lpNorm<Eigen::Infinity>();
-    if (!q_dot.allFinite()) return false;
+    if (!all_finite(q_dot)) return false;
   }
   return residual <= 1e3 * tolerance * f_scale;
 }

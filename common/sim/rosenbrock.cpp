@@ -1,5 +1,7 @@
 #include "sim/rosenbrock.hpp"
 
+#include "sim/finite.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -123,7 +125,7 @@ std::string Rosenbrock::integrate(RosenbrockProblem& p, double& t, Eigen::Vector
         if (tab.alpha[i][j] != 0.0) Y_ += tab.alpha[i][j] * k_[j];
         acc_ += tab.gamma_off[i][j] * k_[j];
       }
-      ok = p.rhs(Y_, f_) && f_.allFinite();
+      ok = p.rhs(Y_, f_) && all_finite(f_);
       ++stats_.rhs_evals;
       if (!ok) break;
       k_[i] = h * f_;
@@ -131,7 +133,7 @@ std::string Rosenbrock::integrate(RosenbrockProblem& p, double& t, Eigen::Vector
         p.apply_w(acc_, Wv_);
         k_[i] += h * Wv_;
       }
-      ok = p.solve(k_[i]) && k_[i].allFinite();
+      ok = p.solve(k_[i]) && all_finite(k_[i]);
     }
     double err = 0.0;
     if (ok) {

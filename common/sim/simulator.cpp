@@ -8,6 +8,7 @@
 #include "rod/recursive_forces.hpp"
 #include "rod/tendon.hpp"
 #include "sim/block_linear_solver.hpp"
+#include "sim/finite.hpp"
 #include "sim/first_order.hpp"
 #include "sim/rosenbrock.hpp"
 #include "sim/statics.hpp"
@@ -102,7 +103,7 @@ struct Simulator::Impl final : RosenbrockProblem {
       q_ddot = M_llt.solve(force);
       Eigen::Map<Eigen::VectorXd>(y_dot, n) = qdw;
       Eigen::Map<Eigen::VectorXd>(y_dot + n, n) = q_ddot;
-      return q_ddot.allFinite() ? 0 : 1;
+      return all_finite(q_ddot) ? 0 : 1;
     }
     qw = Eigen::Map<const Eigen::VectorXd>(y_in, n);
     if (!first_order_rate()) return 1;
@@ -126,8 +127,8 @@ struct Simulator::Impl final : RosenbrockProblem {
     rod::tendon_forces(model, qw, tension, data.tau);
     f_work = data.tau + data.F_gravity + data.F_tip;  // (3): right side; D q_dot - F_drag(q_dot) = f_work
     f_work.noalias() -= model.K * qw;
-    if (!qdw.allFinite()) qdw.setZero();
-    return first_order.solve(data, f_work, qdw, tolerance) && qdw.allFinite();
+    if (!all_finite(qdw)) qdw.setZero();
+    return first_order.solve(data, f_work, qdw, tolerance) && all_finite(qdw);
   }
 
   // The index-1 form's consistent rate (IDA, the Rosenbrock methods): eq. 3's residual 1e-8 of its right side,
@@ -162,7 +163,7 @@ struct Simulator::Impl final : RosenbrockProblem {
       M_llt.solveInPlace(W21);
       W22 = dF_dv - model.D;
       M_llt.solveInPlace(W22);
-      return W21.allFinite() && W22.allFinite();
+      return all_finite(W21) && all_finite(W22);
     }
     if (!first_order_rate()) return false;
     rod::drag_force(model, data, qdw, drag_work, &dF_dv);
@@ -171,7 +172,7 @@ struct Simulator::Impl final : RosenbrockProblem {
     if (H_llt.info() != Eigen::Success) return false;
     W21 = -model.K;
     H_llt.solveInPlace(W21);
-    return W21.allFinite();
+    return all_finite(W21);
   }
 
   int jacobian(const double* y_in, SUNMatrix J_out) {
@@ -206,7 +207,7 @@ struct Simulator::Impl final : RosenbrockProblem {
     r.noalias() = model.D * zw;
     r.noalias() += model.K * qw;
     r -= Q + data.tau;
-    return r.allFinite() ? 0 : 1;
+    return all_finite(r) ? 0 : 1;
   }
 
   // dF_dv = dF_drag/dq_dot at (q, q_dot) = (y_in, z_in): the residual's derivative in q_dot is D - dF_dv.
@@ -215,7 +216,7 @@ struct Simulator::Impl final : RosenbrockProblem {
     zw = Eigen::Map<const Eigen::VectorXd>(z_in, n);
     static_forces_at(qw);
     rod::drag_force(model, data, zw, drag_work, &dF_dv);
-    return dF_dv.allFinite();
+    return all_finite(dF_dv);
   }
 
   // The Jacobian at (q, q_dot) = (y_in, z_in), analytic (RODASPR2 needs it), with the residual there from the same
@@ -227,13 +228,13 @@ struct Simulator::Impl final : RosenbrockProblem {
     zw = Eigen::Map<const Eigen::VectorXd>(z_in, n);
     static_forces_at(qw);  // the kinematics at q
     rod::force_jacobian(model, qw, zw, data, jacobian_work, body_forces, W21, dF_dv);
-    if (residual_from(body_forces, jac_r0.data()) != 0 || !dF_dv.allFinite()) return false;
+    if (residual_from(body_forces, jac_r0.data()) != 0 || !all_finite(dF_dv)) return false;
     rod::tendon_jacobian(model, qw, tension, dtau_dq);
     W21 += dtau_dq - model.K;
     jac_y.head(n) = qw;
     jac_y.tail(n) = zw;
     jac_r0_valid = true;
-    return W21.allFinite();
+    return all_finite(W21);
   }
 
   // IDA's iteration matrix dF/dq + c_j dF/dq_dot from the dominant linear terms: K + c_j (D - dF_drag/dq_dot)
@@ -243,7 +244,7 @@ struct Simulator::Impl final : RosenbrockProblem {
     Eigen::Map<Eigen::MatrixXd> A(SUNDenseMatrix_Data(J_out), n, n);  // column-major
     A = model.K;
     A.noalias() += c_j * (model.D - dF_dv);
-    return A.allFinite() ? 0 : 1;
+    return all_finite(A) ? 0 : 1;
   }
 
   static int ida_residual_callback(realtype, N_Vector y_in, N_Vector yp_in, N_Vector r_out, void* user) {
@@ -574,7 +575,7 @@ struct Simulator::Impl final : RosenbrockProblem {
     // the explicit first-order form solves q_dot here; IDA and the Rosenbrock methods carry it (consistent to tolerance)
     if (options.dynamics == Dynamics::first_order && (options.method == Method::bdf || options.method == Method::esdirk))
       update_first_order_rate();
-    if (!q.allFinite() || !q_dot.allFinite()) {
+    if (!all_finite(q) || !all_finite(q_dot)) {
       failed = true;
       const std::string msg = "non-finite state at t = " + std::to_string(t) + " s";
       spdlog::warn("simulator: {}", msg);

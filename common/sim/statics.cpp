@@ -3,6 +3,7 @@
 #include "rod/data.hpp"
 #include "rod/dynamics.hpp"
 #include "rod/tendon.hpp"
+#include "sim/finite.hpp"
 #include "sim/sundials.hpp"
 
 #include <sunlinsol/sunlinsol_dense.h>
@@ -41,7 +42,7 @@ int kinsol_residual(N_Vector u, N_Vector f, void* user) {
   p.q = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(u), n);
   Eigen::VectorXd r(n);
   residual(p, r);
-  if (!r.allFinite()) return 1;
+  if (!all_finite(r)) return 1;
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(f), n) = r;
   return 0;
 }
@@ -116,7 +117,7 @@ bool continuation(Problem& p, SUNContext ctx, double fnormtol, StaticsResult& re
     std::string message;
     const int flag = kinsol_solve(p, ctx, fnormtol, result.iterations, message);
     ++result.continuation_steps;
-    if (flag >= 0 && p.q.allFinite()) {
+    if (flag >= 0 && all_finite(p.q)) {
       q_prev = q;
       lambda_prev = lambda;
       q = p.q;

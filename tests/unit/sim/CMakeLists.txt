@@ -8,3 +8,4 @@ softloop_add_test(sim_integration_test SOURCES integration_test.cpp DEPS softloo
 softloop_add_test(sim_statics_continuation_test SOURCES statics_continuation_test.cpp DEPS softloop::sim LABELS unit)
 softloop_add_test(sim_allocation_test SOURCES allocation_test.cpp DEPS softloop::sim LABELS unit)
 softloop_add_test(sim_rosenbrock_test SOURCES rosenbrock_test.cpp DEPS softloop::sim LABELS unit)
+softloop_add_test(sim_finite_test SOURCES finite_test.cpp DEPS softloop::sim LABELS unit)
