@@ -1,6 +1,7 @@
 // The Rosenbrock integrator's two tableaus against known answers: their structure (consistent, stiffly accurate)
 // and their orders of convergence on an ODE and on a semi-explicit index-1 DAE with exact solutions, with the
-// Jacobian and with an inexact W (which the W-method takes and the Rosenbrock method does not).
+// Jacobian and with an inexact W (which the W-method takes and the Rosenbrock method does not); its step sizes
+// toward the end of a call, and its recovery from an algebraic state inconsistent with a nonlinear constraint.
 #include "sim/rosenbrock.hpp"
 
 #include <Eigen/LU>
@@ -13,16 +14,19 @@ namespace softloop::sim {
 namespace {
 
 // y' = -y^2, y(0) = 1: y = 1 / (1 + t). W = the Jacobian -2y at the step's start, or (kExactW false) -1, what a
-// W-method may take.
+// W-method may take. A second component, if y has one, is the time (t' = 1), whose value at each W evaluation
+// (every step's start, for RODASPR2) is kept in step_starts.
 template <bool kExactW = true>
 class Riccati final : public RosenbrockProblem {
  public:
   bool rhs(const Eigen::VectorXd& y, Eigen::VectorXd& f) override {
     f(0) = -y(0) * y(0);
+    if (y.size() > 1) f(1) = 1.0;
     return true;
   }
   bool set_w(const Eigen::VectorXd& y) override {
     w_ = kExactW ? -2.0 * y(0) : -1.0;
+    if (y.size() > 1) step_starts.push_back(y(1));
     return true;
   }
   bool factor(double c) override {
@@ -30,30 +34,24 @@ class Riccati final : public RosenbrockProblem {
     return d_ != 0.0;
   }
   bool solve(Eigen::VectorXd& b) override {
-    b(0) /= d_;
+    b(0) /= d_;  // the time's row of M - c W is [0, 1]
     return true;
   }
-  void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) override { out(0) = w_ * v(0); }
+  void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) override {
+    out.setZero();
+    out(0) = w_ * v(0);
+  }
   static Eigen::VectorXd exact(double t) { return Eigen::VectorXd::Constant(1, 1.0 / (1.0 + t)); }
+  std::vector<double> step_starts;
 
  private:
   double w_ = 0.0, d_ = 1.0;
 };
 
-// The index-1 DAE q' = z, 0 = -(z + q^3) (mass matrix diag(1, 0)), q(0) = 1: q = 1 / sqrt(1 + 2t), z = -q^3.
-// W = [[0, 1], [-3 q^2, -1]], the Jacobian of f = [z; -(z + q^3)]; or (kExactW false) W21 = -1 in place of -3 q^2,
-// as the simulator's W-method takes -K in place of -dF/dq.
-template <bool kExactW = true>
-class IndexOne final : public RosenbrockProblem {
+// The linear algebra of a two-component semi-explicit index-1 DAE (mass matrix M = diag(1, 0)); W_ is set by the
+// problem's set_w.
+class TwoComponentDae : public RosenbrockProblem {
  public:
-  bool rhs(const Eigen::VectorXd& y, Eigen::VectorXd& f) override {
-    f << y(1), -(y(1) + y(0) * y(0) * y(0));
-    return true;
-  }
-  bool set_w(const Eigen::VectorXd& y) override {
-    W_ << 0.0, 1.0, kExactW ? -3.0 * y(0) * y(0) : -1.0, -1.0;
-    return true;
-  }
   bool factor(double c) override {
     Eigen::Matrix2d A = -c * W_;
     A(0, 0) += 1.0;  // M - c W, M = diag(1, 0)
@@ -65,20 +63,38 @@ class IndexOne final : public RosenbrockProblem {
     return true;
   }
   void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) override { out = W_ * v; }
+
+ protected:
+  Eigen::Matrix2d W_;
+
+ private:
+  Eigen::PartialPivLU<Eigen::Matrix2d> lu_;
+};
+
+// The index-1 DAE q' = z, 0 = -(z + q^3) (mass matrix diag(1, 0)), q(0) = 1: q = 1 / sqrt(1 + 2t), z = -q^3.
+// W = [[0, 1], [-3 q^2, -1]], the Jacobian of f = [z; -(z + q^3)]; or (kExactW false) W21 = -1 in place of -3 q^2,
+// as the simulator's W-method takes -K in place of -dF/dq.
+template <bool kExactW = true>
+class IndexOne final : public TwoComponentDae {
+ public:
+  bool rhs(const Eigen::VectorXd& y, Eigen::VectorXd& f) override {
+    f << y(1), -(y(1) + y(0) * y(0) * y(0));
+    return true;
+  }
+  bool set_w(const Eigen::VectorXd& y) override {
+    W_ << 0.0, 1.0, kExactW ? -3.0 * y(0) * y(0) : -1.0, -1.0;
+    return true;
+  }
   static Eigen::VectorXd exact(double t) {
     const double q = 1.0 / std::sqrt(1.0 + 2.0 * t);
     return Eigen::Vector2d(q, -q * q * q);
   }
-
- private:
-  Eigen::Matrix2d W_;
-  Eigen::PartialPivLU<Eigen::Matrix2d> lu_;
 };
 
 // q' = z, 0 = -(z + K z |z| + q^3) (mass matrix diag(1, 0)), q(0) = 1: a constraint nonlinear in z, as the
 // first-order model's drag. make_consistent (if kProjects) solves it for z by Newton's method.
 template <bool kProjects>
-class NonlinearConstraint final : public RosenbrockProblem {
+class NonlinearConstraint final : public TwoComponentDae {
  public:
   static constexpr double K = 100.0;
   static double constraint(double q, double z) { return z + K * z * std::abs(z) + q * q * q; }
@@ -90,55 +106,12 @@ class NonlinearConstraint final : public RosenbrockProblem {
     W_ << 0.0, 1.0, -3.0 * y(0) * y(0), -(1.0 + 2.0 * K * std::abs(y(1)));
     return true;
   }
-  bool factor(double c) override {
-    Eigen::Matrix2d A = -c * W_;
-    A(0, 0) += 1.0;
-    lu_.compute(A);
-    return std::abs(A.determinant()) > 0.0;
-  }
-  bool solve(Eigen::VectorXd& b) override {
-    b = lu_.solve(Eigen::Vector2d(b));
-    return true;
-  }
-  void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) override { out = W_ * v; }
   bool make_consistent(Eigen::VectorXd& y) override {
     if (!kProjects) return false;
     for (int i = 0; i < 100 && std::abs(constraint(y(0), y(1))) > 1e-15; ++i)
       y(1) -= constraint(y(0), y(1)) / (1.0 + 2.0 * K * std::abs(y(1)));
     return true;
   }
-
- private:
-  Eigen::Matrix2d W_;
-  Eigen::PartialPivLU<Eigen::Matrix2d> lu_;
-};
-
-// y' = -y^2 as Riccati, with the time t as a second component (t' = 1), whose values at each W evaluation (every
-// step's start, for RODASPR2) are kept.
-class ClockedRiccati final : public RosenbrockProblem {
- public:
-  bool rhs(const Eigen::VectorXd& y, Eigen::VectorXd& f) override {
-    f << -y(0) * y(0), 1.0;
-    return true;
-  }
-  bool set_w(const Eigen::VectorXd& y) override {
-    w_ = -2.0 * y(0);
-    step_starts.push_back(y(1));
-    return true;
-  }
-  bool factor(double c) override {
-    d_ = 1.0 - c * w_;
-    return d_ != 0.0;
-  }
-  bool solve(Eigen::VectorXd& b) override {
-    b(0) /= d_;
-    return true;
-  }
-  void apply_w(const Eigen::VectorXd& v, Eigen::VectorXd& out) override { out << w_ * v(0), 0.0; }
-  std::vector<double> step_starts;
-
- private:
-  double w_ = 0.0, d_ = 1.0;
 };
 
 // The largest error at t = 1 after n calls of length 1 / n with a tolerance that accepts every step: from the
@@ -256,7 +229,7 @@ TEST(Rosenbrock, StepTowardCutsTheSpanLeftIntoEqualSteps) {
 
 // A call does not end on a sliver after full steps.
 TEST(Rosenbrock, ACallEndsOnEqualSteps) {
-  ClockedRiccati p;
+  Riccati<> p;  // with the time
   Rosenbrock integrator(2, rodaspr2());
   Eigen::VectorXd y(2);
   y << 1.0, 0.0;
