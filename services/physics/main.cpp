@@ -40,10 +40,10 @@ int main(int argc, char** argv) {
           {"second", sim::Dynamics::second_order}, {"first", sim::Dynamics::first_order}}))
       ->default_str("second");
   cli.add_option("--method", solver.method,
-                 "integrator: bdf (CVODE), esdirk (ARKODE ESDIRK436), rosenbrock_w (ROS34PW2; the fastest for "
-                 "--dynamics first on four sections), ida (IDA) or rodas (RODASPR2; the fastest for --dynamics first "
-                 "on one section with --rel-tol 3e-2 --abs-tol 3e-4, at a tip error of 2 um); ida and rodas with "
-                 "--dynamics first only")
+                 "integrator: bdf (CVODE), esdirk (ARKODE ESDIRK436), rosenbrock_w (ROS34PW2; at the default "
+                 "tolerances the fastest for --dynamics first on four sections), ida (IDA) or rodas (RODASPR2; the "
+                 "fastest for --dynamics first within 10 um: --rel-tol 3e-2 --abs-tol 3e-4 on one section, 2.5e-3 "
+                 "and 2.5e-5 on four, at tip errors of 2 and 9 um); ida and rodas with --dynamics first only")
       ->transform(CLI::CheckedTransformer(sim::method_names()))
       ->default_str("bdf");
   cli.add_option("--rel-tol", rel_tol, "integrator relative tolerance (default: the simulator's)");
