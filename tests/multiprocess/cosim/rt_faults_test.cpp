@@ -222,7 +222,7 @@ TEST_F(RealTimeFaults, ASecondPhysicsForTheSameRobotIsRefusedNamingBothAndTheFir
   auto first = start("softloop-physics", {"--model", kModel, "--participants", "sensing", "--duration", "3",
                                           "--real-time", "1", "--timeout", "10"}, "physics-a");
   auto sensing = start("softloop-sensing", {"--timeout", "10"}, "sensing");
-  ASSERT_TRUE(await_log(*first, "roster:", 20s)) << first->log();
+  ASSERT_TRUE(await_log(*first, "roster:", 20s)) << first->log() << "\n--- sensing:\n" << sensing->log();
   auto second = start("softloop-physics", {"--model", kModel, "--participants", "sensing", "--duration", "3",
                                            "--timeout", "10"}, "physics-b");
   EXPECT_EQ(second->wait(15s), 1) << second->log();
