@@ -28,15 +28,7 @@ Matrix6Xs strain_columns(const Piece& piece, const lie::Matrix6d& D) {
 // against the wrench mu they carry (a point's w W, or the distal wrench at the piece's end).
 void add_own_column_motion(const Piece& piece, const lie::TangentCoefficients& tc, const Vector6& Gamma, double s,
                            const Vector6& mu, Eigen::MatrixXd& dQ) {
-  const lie::Matrix6d D = -(s * s) * lie::T_transpose_apply_derivative(tc, Gamma, mu);
-  if (piece.n_q == 6) {  // strain_index = 0..5
-    dQ.block<6, 6>(piece.q_offset, piece.q_offset) += D;
-    return;
-  }
-  for (int r = 0; r < piece.n_q; ++r)
-    for (int c = 0; c < piece.n_q; ++c)
-      dQ(piece.q_offset + r, piece.q_offset + c) +=
-          D(piece.strain_index[static_cast<std::size_t>(r)], piece.strain_index[static_cast<std::size_t>(c)]);
+  add_piece_block(piece, lie::Matrix6d(-(s * s) * lie::T_transpose_apply_derivative(tc, Gamma, mu)), dQ);
 }
 
 // Ad^-1_h X for the 6 x o matrix X, h = [R u; 0 1]: [R^T X_a; R^T (X_l - u~ X_a)]

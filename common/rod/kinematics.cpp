@@ -100,6 +100,21 @@ Vector6 piece_strain_rate(const Piece& piece, const Eigen::VectorXd& q_dot) {
   return xi_dot;
 }
 
+void add_piece_rows(const Piece& piece, const Vector6& x, Eigen::VectorXd& Q) {
+  for (int c = 0; c < piece.n_q; ++c) Q(piece.q_offset + c) += x(piece.strain_index[static_cast<std::size_t>(c)]);
+}
+
+void add_piece_block(const Piece& piece, const lie::Matrix6d& D, Eigen::MatrixXd& M) {
+  if (piece.n_q == 6) {  // strain_index = 0..5 (ascending)
+    M.block<6, 6>(piece.q_offset, piece.q_offset) += D;
+    return;
+  }
+  for (int r = 0; r < piece.n_q; ++r)
+    for (int c = 0; c < piece.n_q; ++c)
+      M(piece.q_offset + r, piece.q_offset + c) +=
+          D(piece.strain_index[static_cast<std::size_t>(r)], piece.strain_index[static_cast<std::size_t>(c)]);
+}
+
 void forward_kinematics(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot,
                         RodData& data, bool with_J_dot, bool point_base_columns) {
   require_sized(model, data);

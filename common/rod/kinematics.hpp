@@ -44,4 +44,10 @@ Vector6 piece_strain(const Piece& piece, const Eigen::VectorXd& q);
 // xi_dot_j = B_j q_dot_j of piece j.
 Vector6 piece_strain_rate(const Piece& piece, const Eigen::VectorXd& q_dot);
 
+// Q_j += B_j^T x: x (in the piece's six strains) onto its rows of Q (n_q).
+void add_piece_rows(const Piece& piece, const Vector6& x, Eigen::VectorXd& Q);
+
+// M_jj += B_j^T D B_j: D (6 x 6, in the piece's six strains) onto its own block of M (n_q x n_q).
+void add_piece_block(const Piece& piece, const lie::Matrix6d& D, Eigen::MatrixXd& M);
+
 }  // namespace softloop::rod

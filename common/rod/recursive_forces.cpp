@@ -7,15 +7,6 @@
 
 namespace softloop::rod {
 
-namespace {
-
-// Q[own rows of the piece] += B^T x
-void add_own_rows(const Piece& piece, const Vector6& x, Eigen::VectorXd& Q) {
-  for (int c = 0; c < piece.n_q; ++c) Q(piece.q_offset + c) += x(piece.strain_index[static_cast<std::size_t>(c)]);
-}
-
-}  // namespace
-
 RecursiveForceData::RecursiveForceData(const RodModel& model)
     : beta(model.pieces.size(), Vector6::Zero()),
       h_end(model.pieces.size(), lie::Pose::Identity()),
@@ -48,7 +39,7 @@ void recursive_forces(const RodModel& model, const Eigen::VectorXd& q, const Eig
       own += (qp.weight * s) * lie::T_transpose_apply<double>(m.c, Vector6(-Gamma), W);  // E^T W (c even in Gamma)
       if (j > 0) beta += qp.weight * lie::coAd_apply<double>(m.R, m.u, W);
     }
-    add_own_rows(piece, own, Q);
+    add_piece_rows(piece, own, Q);
     const Vector6 Gamma = piece.length * xi;
     const lie::ExpMap<double> m = lie::exp_map<double>(Gamma);
     work.beta[j] = beta;
@@ -64,7 +55,7 @@ void recursive_forces(const RodModel& model, const Eigen::VectorXd& q, const Eig
   Vector6 Wbar = tip_wrench(model, R_b);
   for (std::size_t j = model.pieces.size(); j-- > 0;) {
     const Piece& piece = model.pieces[j];
-    add_own_rows(piece, piece.length * lie::T_transpose_apply<double>(work.c_end[j], Vector6(-piece.length * work.xi[j]), Wbar),
+    add_piece_rows(piece, piece.length * lie::T_transpose_apply<double>(work.c_end[j], Vector6(-piece.length * work.xi[j]), Wbar),
                  Q);
     const lie::Pose& h = work.h_end[j];
     Wbar = work.beta[j] + lie::coAd_apply<double>(Eigen::Matrix3d(h.topLeftCorner<3, 3>()),

@@ -28,8 +28,7 @@ void tendon_forces(const RodModel& model, const Eigen::VectorXd& q, const Eigen:
       wrench.segment<3>(lie::kAngular) += tension(i) * piece.length * t.cross(tendon.d);
       wrench.segment<3>(lie::kLinear) -= tension(i) * piece.length * t;
     }
-    for (int c = 0; c < piece.n_q; ++c)
-      tau(piece.q_offset + c) += wrench(piece.strain_index[static_cast<std::size_t>(c)]);
+    add_piece_rows(piece, wrench, tau);
   }
 }
 
@@ -57,10 +56,7 @@ void tendon_jacobian(const RodModel& model, const Eigen::VectorXd& q, const Eige
       d_wrench.middleRows<3>(lie::kAngular) -= LT * lie::skew<double>(tendon.d) * dt;  // d(t x d) = -d~ dt
       d_wrench.middleRows<3>(lie::kLinear) -= LT * dt;
     }
-    for (int r = 0; r < piece.n_q; ++r)
-      for (int c = 0; c < piece.n_q; ++c)
-        dtau_dq(piece.q_offset + r, piece.q_offset + c) +=
-            d_wrench(piece.strain_index[static_cast<std::size_t>(r)], piece.strain_index[static_cast<std::size_t>(c)]);
+    add_piece_block(piece, d_wrench, dtau_dq);
   }
 }
 
