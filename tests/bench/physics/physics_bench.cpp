@@ -19,6 +19,7 @@
 //   tip_err_um             max over the 300 samples of |tip - tip of the tight solution| [um]; the tight
 //                          solution: CVODE BDF, rel 1e-9, abs 1e-11 (rates 1e-11), the same inputs
 //   rtf                    real-time factor (simulated seconds per CPU second)
+#include "babbling.hpp"
 #include "rod/config.hpp"
 #include "rod/data.hpp"
 #include "rod/dynamics.hpp"
@@ -33,7 +34,6 @@
 #include <cmath>
 #include <ctime>
 #include <map>
-#include <random>
 #include <vector>
 
 namespace {
@@ -44,37 +44,9 @@ std::shared_ptr<const rod::RodModel> model(const std::string& name) {
   return rod::load_model(std::string(SOFTLOOP_SOURCE_DIR) + "/deploy/configs/" + name);
 }
 
-// Motor babbling: independent uniform targets in [min, max] every 0.1 s, linearly interpolated, sampled at
-// 100 Hz and held (zero-order hold) between samples.
-class Babbling {
- public:
-  Babbling(const rod::RodModel& m, unsigned seed) : m_(m), rng_(seed) {
-    a_ = draw();
-    b_ = draw();
-  }
-  Eigen::VectorXd at(int sample) {
-    const int k = sample % 10;
-    if (sample > 0 && k == 0) {
-      a_ = b_;
-      b_ = draw();
-    }
-    return a_ + (b_ - a_) * (k / 10.0);
-  }
-
- private:
-  Eigen::VectorXd draw() {
-    Eigen::VectorXd T(m_.n_tendons());
-    for (int i = 0; i < T.size(); ++i)
-      T(i) = std::uniform_real_distribution<double>(m_.tendon(i).tension_min, m_.tendon(i).tension_max)(rng_);
-    return T;
-  }
-  const rod::RodModel& m_;
-  std::mt19937 rng_;
-  Eigen::VectorXd a_, b_;
-};
-
-constexpr double kDt = 0.01;    // 100 Hz
-constexpr int kSamples = 300;   // 3 s per run
+using bench::Babbling;
+using bench::kDt;
+using bench::kSamples;
 
 // The tip positions after each sample of one babbling run (seed 42).
 std::vector<Eigen::Vector3d> run(sim::Simulator& sim) {
