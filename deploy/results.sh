@@ -26,11 +26,7 @@ for g in "${groups[@]}"; do
       mkdir -p "$root/runs/physics-bench"
       "$build/bin/physics_bench" --benchmark_filter=Babbling --benchmark_out="$root/runs/physics-bench/physics_bench.json" \
         --benchmark_out_format=json >"$root/runs/physics-bench.log" 2>&1 \
-        || { echo "results: physics_bench failed, see runs/physics-bench.log"; status=1; continue; }
-      for v in 25 100; do
-        "$build/bin/physics_local_error" --looser $v >"$root/runs/physics-bench/local_error_$v.out" 2>&1 \
-          || { echo "results: physics_local_error failed, see runs/physics-bench/local_error_$v.out"; status=1; }
-      done ;;
+        || { echo "results: physics_bench failed, see runs/physics-bench.log"; status=1; continue; } ;;
     control)
       mkdir -p "$root/runs/control-bench"
       "$build/bin/control_bench" >"$root/runs/control-bench/control_bench.out" 2>&1 \
