@@ -145,13 +145,14 @@ int main(int argc, char** argv) {
       by_point[outermost].push_back(iv.local_um);
       all.push_back(iv.local_um);
     }
+    const double total = std::max(sum(all), 1e-300);  // [um] the shares' denominator
     const sim::SolverStats s = run.stats();
     std::printf("%s, first order, %s at %g x the default tolerances (rel %g, abs %g): %ld steps, %ld evaluations\n",
                 config.c_str(), sim::to_string(method).c_str(), looser, options.rel_tol, options.abs_tol, s.steps,
                 s.rhs_evals);
     std::printf("largest tip error against a tight run of the whole schedule: %.2f um at t = %.2f s\n", global_um,
                 global_t);
-    std::printf("local tip error of the %d intervals: sum %.2f um, median %.3f um\n", bench::kSamples, sum(all),
+    std::printf("local tip error of the %d intervals: sum %.2f um, median %.3f um\n", bench::kSamples, total,
                 median(all));
     std::printf("by the outermost quadrature point whose v_y or v_z crosses 0 in the interval:\n");
     std::printf("  %-9s %9s %9s %6s %11s\n", "X [m]", "intervals", "sum [um]", "share", "median [um]");
@@ -159,7 +160,7 @@ int main(int argc, char** argv) {
       char where[16] = "none";
       if (it->first >= 0) std::snprintf(where, sizeof where, "%.3f", arc_length(*model, it->first));
       std::printf("  %-9s %9zu %9.2f %5.0f%% %11.3f\n", where, it->second.size(), sum(it->second),
-                  100.0 * sum(it->second) / std::max(sum(all), 1e-300), median(it->second));
+                  100.0 * sum(it->second) / total, median(it->second));
     }
     // the intervals whose crossings include the arm's outermost quadrature point, against all the others
     const int tip_point = model->n_points() - 1;
@@ -168,7 +169,7 @@ int main(int argc, char** argv) {
       std::vector<double>& into = point == tip_point ? tip : rest;
       into.insert(into.end(), errors.begin(), errors.end());
     }
-    const double tip_share = sum(tip) / std::max(sum(all), 1e-300);
+    const double tip_share = sum(tip) / total;
     std::printf("outermost point (X = %.3f m): %zu intervals, %.0f %% of the sum, median %.3f um; the other %zu: "
                 "median %.3f um\n",
                 arc_length(*model, tip_point), tip.size(), 100.0 * tip_share, median(tip), rest.size(), median(rest));
@@ -187,7 +188,7 @@ int main(int argc, char** argv) {
     std::printf("{\"steps\": %ld, \"evaluations\": %ld, \"max_tip_err_um\": %.4g, \"max_at_s\": %.2f, "
                 "\"local_sum_um\": %.4g, \"tip_point\": {\"intervals\": %zu, \"share\": %.4f, \"median_um\": %.4g}, "
                 "\"others\": {\"intervals\": %zu, \"median_um\": %.4g}}\n",
-                s.steps, s.rhs_evals, global_um, global_t, sum(all), tip.size(), tip_share, median(tip), rest.size(),
+                s.steps, s.rhs_evals, global_um, global_t, total, tip.size(), tip_share, median(tip), rest.size(),
                 median(rest));
     return 0;
   } catch (const std::exception& e) {
